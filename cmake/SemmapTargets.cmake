@@ -1,0 +1,54 @@
+# Helpers that give every semmap target the same warnings, sanitizer flags and layout.
+
+set(SEMMAP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
+    -Woverloaded-virtual -Wimplicit-fallthrough)
+# GCC 12 reports -Wrestrict on ordinary std::string concatenation inside libstdc++
+# (GCC bug 105329); it is a false positive there, so it is off rather than worked around per line.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  list(APPEND SEMMAP_WARNINGS -Wno-restrict)
+endif()
+
+function(semmap_target_defaults target)
+  target_compile_options(${target} PRIVATE ${SEMMAP_WARNINGS})
+  if(SEMMAP_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(SEMMAP_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                             -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# semmap_add_library(NAME SOURCES ... [PUBLIC_LIBS ...] [PRIVATE_LIBS ...])
+# A component library: headers in include/, sources in src/. Target name semmap_<NAME>.
+function(semmap_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  add_library(semmap_${name} ${ARG_SOURCES})
+  add_library(semmap::${name} ALIAS semmap_${name})
+  target_include_directories(semmap_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(semmap_${name} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
+  semmap_target_defaults(semmap_${name})
+endfunction()
+
+# semmap_add_test(NAME SOURCES ... LIBS ... [LABELS ...] [TIMEOUT s])
+# A GoogleTest executable registered with CTest, one CTest entry per test case.
+function(semmap_add_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT SEMMAP_BUILD_TESTS)
+    return()
+  endif()
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 60)
+  endif()
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                             SEMMAP_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  semmap_target_defaults(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+                       DISCOVERY_TIMEOUT 30)
+endfunction()

@@ -1,0 +1,5 @@
+# One library per component; nodes (DDS adapters) link their library with the runtime.
+add_subdirectory(core)
+add_subdirectory(runtime)
+add_subdirectory(player)
+add_subdirectory(recorder)

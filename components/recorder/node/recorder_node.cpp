@@ -1,0 +1,152 @@
+// The recorder component: writes what arrives on the named topics to disk, per robot:
+// point clouds as PCD + index.csv, trajectories and keyframe poses as TUM, status as CSV.
+#include "recorder_node.hpp"
+
+#include <semmap/msg/KeyframePubSubTypes.h>
+#include <semmap/msg/PointCloudPubSubTypes.h>
+#include <semmap/msg/StatusPubSubTypes.h>
+#include <semmap/msg/TrajectoryPubSubTypes.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+
+#include "semmap/core/tum.hpp"
+#include "semmap/recorder/cloud_log.hpp"
+#include "semmap/recorder/recorder_options.hpp"
+#include "semmap/runtime/convert.hpp"
+#include "semmap/runtime/reader.hpp"
+
+namespace semmap::recorder {
+namespace {
+
+std::string leaf(const std::string& topic) { return topic.substr(topic.find_last_of('/') + 1); }
+
+class RecorderNode : public runtime::Component {
+ public:
+  void configure(const config::Node& params) override {
+    options_ = read_recorder_options(params);
+    for (std::size_t i = 0; i < options_.topics.size(); ++i) {
+      if (!runtime::find_known_topic(options_.topics[i].topic)) {
+        std::string known;
+        for (const auto& t : runtime::known_topics()) known += " " + t.spec.name;
+        params.fail("topics[" + std::to_string(i) + "].topic",
+                    "unknown topic '" + options_.topics[i].topic + "' (known:" + known + ")");
+      }
+    }
+  }
+
+  void start(runtime::ComponentContext& context) override {
+    const std::optional<std::string> filter =
+        options_.all_robots ? std::nullopt : std::optional<std::string>(context.robot_id);
+    auto on_error = [this](const std::string& why) { report_failure(why); };
+    for (const RecordedTopic& recorded : options_.topics) {
+      runtime::KnownTopic known = *runtime::find_known_topic(recorded.topic);
+      if (!recorded.qos.empty()) known.spec.qos_profile = recorded.qos;
+      const std::string name = leaf(recorded.topic);
+      switch (known.kind) {
+        case runtime::MessageKind::kPointCloud:
+          cloud_readers_.push_back(std::make_unique<runtime::Reader<msg::PointCloudPubSubType>>(
+              context.participant, known.spec,
+              [this, name, write = recorded.write_clouds](const msg::PointCloud& m) {
+                cloud_log(m.robot_id(), name, write).add(runtime::from_msg(m));
+                counters_.samples_in++;
+              },
+              filter, on_error));
+          break;
+        case runtime::MessageKind::kTrajectory:
+          trajectory_readers_.push_back(std::make_unique<runtime::Reader<msg::TrajectoryPubSubType>>(
+              context.participant, known.spec,
+              [this, name](const msg::Trajectory& m) {
+                // Map-like: each sample replaces the whole trajectory.
+                write_tum(robot_dir(m.robot_id()) + "/" + name + ".tum", runtime::from_msg(m));
+                counters_.samples_in++;
+              },
+              filter, on_error));
+          break;
+        case runtime::MessageKind::kKeyframe:
+          keyframe_readers_.push_back(std::make_unique<runtime::Reader<msg::KeyframePubSubType>>(
+              context.participant, known.spec,
+              [this, name, write = recorded.write_clouds](const msg::Keyframe& m) {
+                std::lock_guard<std::mutex> lock(mutex_);
+                Trajectory& poses = keyframe_poses_[m.robot_id()];
+                poses.push_back({m.header().stamp_ns(), runtime::from_msg(m.pose())});
+                write_tum(robot_dir(m.robot_id()) + "/" + name + ".tum", poses);
+                cloud_log_locked(m.robot_id(), name, write).add(runtime::from_msg(m.cloud()));
+                counters_.samples_in++;
+              },
+              filter, on_error));
+          break;
+        case runtime::MessageKind::kStatus:
+          status_readers_.push_back(std::make_unique<runtime::Reader<msg::StatusPubSubType>>(
+              context.participant, known.spec,
+              [this](const msg::Status& m) {
+                std::lock_guard<std::mutex> lock(mutex_);
+                if (!status_csv_.is_open()) {
+                  std::filesystem::create_directories(options_.out_dir);
+                  status_csv_.open(options_.out_dir + "/status.csv");
+                  status_csv_ << "stamp_ns,robot_id,component,type,state,samples_in,samples_out,message\n";
+                }
+                status_csv_ << m.header().stamp_ns() << ',' << m.robot_id() << ',' << m.component_name() << ','
+                            << m.type() << ',' << static_cast<int>(m.state()) << ',' << m.samples_in() << ','
+                            << m.samples_out() << ",\"" << m.message() << "\"\n";
+                counters_.samples_in++;
+              },
+              std::nullopt, on_error));
+          break;
+      }
+    }
+    context.logger.info("recording " + std::to_string(options_.topics.size()) + " topic(s) to " + options_.out_dir);
+  }
+
+  void stop() override {
+    // Readers go first, so no callback runs while the logs are flushed.
+    cloud_readers_.clear();
+    trajectory_readers_.clear();
+    keyframe_readers_.clear();
+    status_readers_.clear();
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto& [key, log] : cloud_logs_) log->flush();
+    if (status_csv_.is_open()) status_csv_.flush();
+  }
+
+  std::string progress() const override { return "recorded " + std::to_string(counters_.samples_in) + " samples"; }
+
+ private:
+  std::string robot_dir(const std::string& robot_id) {
+    const std::string dir = options_.out_dir + "/" + robot_id;
+    std::filesystem::create_directories(dir);
+    return dir;
+  }
+
+  CloudLog& cloud_log(const std::string& robot_id, const std::string& topic, bool write_clouds) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return cloud_log_locked(robot_id, topic, write_clouds);
+  }
+
+  CloudLog& cloud_log_locked(const std::string& robot_id, const std::string& topic, bool write_clouds) {
+    auto& log = cloud_logs_[robot_id + "/" + topic];
+    if (!log) log = std::make_unique<CloudLog>(robot_dir(robot_id) + "/" + topic, write_clouds);
+    return *log;
+  }
+
+  RecorderOptions options_;
+  std::mutex mutex_;
+  std::map<std::string, std::unique_ptr<CloudLog>> cloud_logs_;
+  std::map<std::string, Trajectory> keyframe_poses_;
+  std::ofstream status_csv_;
+  std::vector<std::unique_ptr<runtime::Reader<msg::PointCloudPubSubType>>> cloud_readers_;
+  std::vector<std::unique_ptr<runtime::Reader<msg::TrajectoryPubSubType>>> trajectory_readers_;
+  std::vector<std::unique_ptr<runtime::Reader<msg::KeyframePubSubType>>> keyframe_readers_;
+  std::vector<std::unique_ptr<runtime::Reader<msg::StatusPubSubType>>> status_readers_;
+};
+
+}  // namespace
+
+void register_recorder_component(runtime::ComponentRegistry& registry) {
+  registry.add("recorder", "writes named topics to disk (PCD + index.csv per cloud topic, TUM for poses)",
+               [] { return std::make_unique<RecorderNode>(); });
+}
+
+}  // namespace semmap::recorder

@@ -1,0 +1,30 @@
+#pragma once
+// Domain types <-> IDL types for the types every component shares. Nodes with types of their own
+// keep a convert.hpp of their own beside their node.
+
+#include <string>
+
+#include <semmap/msg/Common.h>
+#include <semmap/msg/PointCloud.h>
+#include <semmap/msg/Trajectory.h>
+
+#include "semmap/core/point_cloud.hpp"
+#include "semmap/core/pose.hpp"
+
+namespace semmap::runtime {
+
+msg::Pose3 to_msg(const Eigen::Isometry3d& T);
+Eigen::Isometry3d from_msg(const msg::Pose3& pose);
+
+msg::Covariance6 to_msg(const Covariance6& covariance);
+Covariance6 from_msg(const msg::Covariance6& covariance);
+
+// Fills `out` in place so that a reused message keeps its sequences' capacity.
+void to_msg(const PointCloud& cloud, const std::string& robot_id, msg::PointCloud& out);
+PointCloud from_msg(const msg::PointCloud& cloud);
+
+msg::Trajectory to_msg(const Trajectory& trajectory, const std::string& robot_id, const std::string& frame_id,
+                       std::int64_t stamp_ns);
+Trajectory from_msg(const msg::Trajectory& trajectory);
+
+}  // namespace semmap::runtime

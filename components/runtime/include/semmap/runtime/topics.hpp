@@ -1,0 +1,50 @@
+#pragma once
+// Every topic semmap uses, with the QoS profile it is published with. One topic carries all
+// robots: robot_id is the key of every type. docs/topics.md lists these with their types.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace semmap::runtime {
+
+struct TopicSpec {
+  std::string name;         // DDS topic name
+  std::string qos_profile;  // data_writer / data_reader profile in config/dds/semmap_profiles.xml
+};
+
+namespace topics {
+// Raw lidar scans in the sensor frame (semmap::msg::PointCloud).
+inline const TopicSpec kScans{"semmap/scans", "stream"};
+// Ground-truth trajectory of a recording or simulation (semmap::msg::Trajectory), map-like.
+inline const TopicSpec kGroundTruth{"semmap/ground_truth", "map"};
+// Keyframes of the lidar odometry (semmap::msg::Keyframe).
+inline const TopicSpec kKeyframes{"semmap/keyframes", "lossless"};
+// Component heartbeats (semmap::msg::Status), keyed by robot and component.
+inline const TopicSpec kStatus{"semmap/status", "map"};
+}  // namespace topics
+
+// The IDL type a topic carries.
+enum class MessageKind { kPointCloud, kTrajectory, kKeyframe, kStatus };
+
+struct KnownTopic {
+  TopicSpec spec;
+  MessageKind kind;
+};
+
+// Every topic above with its type, for tools that work on topics by name (recorder, docs).
+inline std::vector<KnownTopic> known_topics() {
+  return {{topics::kScans, MessageKind::kPointCloud},
+          {topics::kGroundTruth, MessageKind::kTrajectory},
+          {topics::kKeyframes, MessageKind::kKeyframe},
+          {topics::kStatus, MessageKind::kStatus}};
+}
+
+inline std::optional<KnownTopic> find_known_topic(const std::string& name) {
+  for (const KnownTopic& topic : known_topics()) {
+    if (topic.spec.name == name) return topic;
+  }
+  return std::nullopt;
+}
+
+}  // namespace semmap::runtime

@@ -1,0 +1,102 @@
+#include "semmap/runtime/convert.hpp"
+
+#include <cstring>
+#include <stdexcept>
+
+namespace semmap::runtime {
+
+msg::Pose3 to_msg(const Eigen::Isometry3d& T) {
+  msg::Pose3 pose;
+  pose.position().x(T.translation().x());
+  pose.position().y(T.translation().y());
+  pose.position().z(T.translation().z());
+  const Eigen::Quaterniond q(T.rotation());
+  pose.orientation().x(q.x());
+  pose.orientation().y(q.y());
+  pose.orientation().z(q.z());
+  pose.orientation().w(q.w());
+  return pose;
+}
+
+Eigen::Isometry3d from_msg(const msg::Pose3& pose) {
+  const auto& q = pose.orientation();
+  Eigen::Quaterniond rotation(q.w(), q.x(), q.y(), q.z());
+  if (rotation.norm() < 1e-9) throw std::invalid_argument("Pose3 with a zero quaternion");
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = rotation.normalized().toRotationMatrix();
+  T.translation() = Eigen::Vector3d(pose.position().x(), pose.position().y(), pose.position().z());
+  return T;
+}
+
+msg::Covariance6 to_msg(const Covariance6& covariance) {
+  msg::Covariance6 out;
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 6; ++c) out.values()[static_cast<std::size_t>(6 * r + c)] = covariance(r, c);
+  }
+  return out;
+}
+
+Covariance6 from_msg(const msg::Covariance6& covariance) {
+  Covariance6 out;
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 6; ++c) out(r, c) = covariance.values()[static_cast<std::size_t>(6 * r + c)];
+  }
+  return out;
+}
+
+void to_msg(const PointCloud& cloud, const std::string& robot_id, msg::PointCloud& out) {
+  if (!cloud.is_consistent()) throw std::invalid_argument("point cloud with an intensity count that differs from its point count");
+  out.robot_id(robot_id);
+  out.header().stamp_ns(cloud.stamp_ns);
+  out.header().frame_id(cloud.frame_id);
+  out.seq(cloud.seq);
+  out.sensor_origin().x(cloud.sensor_origin.x());
+  out.sensor_origin().y(cloud.sensor_origin.y());
+  out.sensor_origin().z(cloud.sensor_origin.z());
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points must be packed xyz");
+  out.xyz().resize(3 * cloud.size());
+  if (!cloud.empty()) std::memcpy(out.xyz().data(), cloud.points.data(), 3 * cloud.size() * sizeof(float));
+  out.intensity() = cloud.intensity;
+}
+
+PointCloud from_msg(const msg::PointCloud& in) {
+  if (in.xyz().size() % 3 != 0) throw std::invalid_argument("PointCloud.xyz length is not a multiple of 3");
+  const std::size_t n = in.xyz().size() / 3;
+  if (!in.intensity().empty() && in.intensity().size() != n) {
+    throw std::invalid_argument("PointCloud.intensity length differs from the number of points");
+  }
+  PointCloud cloud;
+  cloud.frame_id = in.header().frame_id();
+  cloud.stamp_ns = in.header().stamp_ns();
+  cloud.seq = in.seq();
+  cloud.sensor_origin = Eigen::Vector3d(in.sensor_origin().x(), in.sensor_origin().y(), in.sensor_origin().z());
+  cloud.points.resize(n);
+  if (n > 0) std::memcpy(static_cast<void*>(cloud.points.data()), in.xyz().data(), 3 * n * sizeof(float));
+  cloud.intensity = in.intensity();
+  return cloud;
+}
+
+msg::Trajectory to_msg(const Trajectory& trajectory, const std::string& robot_id, const std::string& frame_id,
+                       std::int64_t stamp_ns) {
+  msg::Trajectory out;
+  out.robot_id(robot_id);
+  out.header().stamp_ns(stamp_ns);
+  out.header().frame_id(frame_id);
+  out.poses().reserve(trajectory.size());
+  for (const PoseStamped& pose : trajectory) {
+    msg::PoseStamped p;
+    p.stamp_ns(pose.stamp_ns);
+    p.pose(to_msg(pose.T_frame_body));
+    out.poses().push_back(p);
+  }
+  return out;
+}
+
+Trajectory from_msg(const msg::Trajectory& in) {
+  Trajectory trajectory;
+  trajectory.reserve(in.poses().size());
+  for (const msg::PoseStamped& p : in.poses()) trajectory.push_back({p.stamp_ns(), from_msg(p.pose())});
+  return trajectory;
+}
+
+}  // namespace semmap::runtime

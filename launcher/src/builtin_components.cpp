@@ -1,0 +1,15 @@
+#include "builtin_components.hpp"
+
+#include "player_node.hpp"
+#include "recorder_node.hpp"
+
+namespace semmap::launcher {
+
+runtime::ComponentRegistry builtin_components() {
+  runtime::ComponentRegistry registry;
+  player::register_player_component(registry);
+  recorder::register_recorder_component(registry);
+  return registry;
+}
+
+}  // namespace semmap::launcher

@@ -1,0 +1,97 @@
+#include "launch_config.hpp"
+
+#include <set>
+
+namespace semmap::launcher {
+
+std::optional<OptionError> RestartPolicy::Validate() const {
+  if (auto e = require_non_negative("max_restarts", max_restarts)) return e;
+  if (auto e = require_positive("backoff_initial_s", backoff_initial_s)) return e;
+  if (backoff_max_s < backoff_initial_s) {
+    return OptionError{"backoff_max_s", "must be >= backoff_initial_s (got " + std::to_string(backoff_max_s) + ")"};
+  }
+  if (auto e = require_positive("reset_after_s", reset_after_s)) return e;
+  return std::nullopt;
+}
+
+namespace {
+
+runtime::DdsSettings read_dds(const config::Node& root) {
+  runtime::DdsSettings dds;
+  if (auto node = root.optional_child("dds")) {
+    dds.domain_id = node->optional("domain_id", dds.domain_id);
+    dds.participant_profile = node->optional("profile", dds.participant_profile);
+    if (node->has("profiles_file")) dds.profiles_file = node->resolve_path(node->required<std::string>("profiles_file"));
+    dds.peers = node->optional_list<std::string>("peers", {});
+    dds.interfaces = node->optional_list<std::string>("interfaces", {});
+    if (auto error = dds.Validate()) {
+      node->fail(error->field == "participant_profile" ? "profile" : error->field, error->rule);
+    }
+  }
+  return dds;
+}
+
+}  // namespace
+
+LaunchConfig read_launch_config(const std::string& path, const runtime::ComponentRegistry& registry) {
+  const config::Node root = config::Node::load_file(path);
+  LaunchConfig config;
+  config.path = path;
+  config.dds = read_dds(root);
+  if (auto launch = root.optional_child("launch")) {
+    config.run_until_done = launch->optional_list<std::string>("run_until_done", {});
+    config.linger_s = launch->optional("linger_s", config.linger_s);
+    launch->check(require_non_negative("linger_s", config.linger_s));
+    if (auto restart = launch->optional_child("restart")) {
+      RestartPolicy& r = config.restart;
+      r.max_restarts = restart->optional("max_restarts", r.max_restarts);
+      r.backoff_initial_s = restart->optional("backoff_initial_s", r.backoff_initial_s);
+      r.backoff_max_s = restart->optional("backoff_max_s", r.backoff_max_s);
+      r.reset_after_s = restart->optional("reset_after_s", r.reset_after_s);
+      restart->check(r.Validate());
+    }
+  }
+
+  std::set<std::string> robot_ids;
+  std::set<std::string> full_names;
+  for (const config::Node& robot : root.required_children("robots")) {
+    const std::string robot_id = robot.required<std::string>("id");
+    if (robot_id.empty() || robot_id.find('/') != std::string::npos) {
+      robot.fail("id", "must be non-empty and contain no '/' (got '" + robot_id + "')");
+    }
+    if (!robot_ids.insert(robot_id).second) robot.fail("id", "robot '" + robot_id + "' is listed twice");
+    for (const config::Node& node : robot.required_children("components")) {
+      ComponentSpec spec;
+      spec.robot_id = robot_id;
+      spec.type = node.required<std::string>("type");
+      spec.name = node.optional<std::string>("name", spec.type);
+      const std::string process = node.optional<std::string>("process", "inline");
+      if (process != "inline" && process != "own") {
+        node.fail("process", "must be inline (a thread of the launcher) or own (a process of its own), got " + process);
+      }
+      spec.own_process = process == "own";
+      if (!full_names.insert(spec.full_name()).second) {
+        node.fail("name", "component '" + spec.full_name() + "' is listed twice (give it another name)");
+      }
+      try {
+        spec.configured = registry.create(spec.type);
+      } catch (const std::invalid_argument& e) {
+        node.fail("type", e.what());
+      }
+      const std::optional<config::Node> params = node.optional_child("params");
+      spec.configured->configure(params ? *params : config::Node::from_string("{}", node.where("params")));
+      config.components.push_back(std::move(spec));
+    }
+  }
+  if (config.components.empty()) root.fail("robots", "no components to run");
+  for (std::size_t i = 0; i < config.run_until_done.size(); ++i) {
+    if (!full_names.count(config.run_until_done[i])) {
+      root.required_child("launch").fail("run_until_done", "'" + config.run_until_done[i] +
+                                                               "' is not a component of this config (robot/name)");
+    }
+  }
+  root.check_all_keys_used();
+  return config;
+}
+
+}  // namespace semmap::launcher

@@ -1,0 +1,48 @@
+#pragma once
+// The launcher's configuration: DDS settings, the run policy, and the robots with their components.
+// Reading it validates everything, components' params included (each component's configure()
+// runs on a throwaway instance), and fails on the first unknown key.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "semmap/core/config.hpp"
+#include "semmap/runtime/dds_settings.hpp"
+#include "semmap/runtime/registry.hpp"
+
+namespace semmap::launcher {
+
+struct RestartPolicy {
+  int max_restarts = 5;            // restarts of one own-process component before it has failed for good
+  double backoff_initial_s = 0.5;  // s before the first restart; doubles each time
+  double backoff_max_s = 10.0;     // s, the longest wait between restarts
+  double reset_after_s = 30.0;     // s; a process that ran this long starts again from the first back-off
+
+  std::optional<OptionError> Validate() const;
+};
+
+struct ComponentSpec {
+  std::string robot_id;
+  std::string name;        // unique within the robot; defaults to the type
+  std::string type;        // a registered component type
+  bool own_process = false;
+  std::unique_ptr<runtime::Component> configured;  // configured from params, ready to start inline
+
+  std::string full_name() const { return robot_id + "/" + name; }
+};
+
+struct LaunchConfig {
+  std::string path;
+  runtime::DdsSettings dds;
+  RestartPolicy restart;
+  std::vector<std::string> run_until_done;  // "robot/name" of components whose completion ends the run
+  double linger_s = 1.0;                    // s between the last of those finishing and the stop
+  std::vector<ComponentSpec> components;
+};
+
+// Throws config::ConfigError (naming file, line and key) for anything invalid.
+LaunchConfig read_launch_config(const std::string& path, const runtime::ComponentRegistry& registry);
+
+}  // namespace semmap::launcher

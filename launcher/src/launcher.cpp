@@ -1,0 +1,280 @@
+#include "launcher.hpp"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+
+#include "child_process.hpp"
+#include "semmap/runtime/component_host.hpp"
+
+namespace semmap::launcher {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+// Waits up to `timeout` for SIGINT, SIGTERM or SIGCHLD; returns the signal, or 0.
+int wait_signal(std::chrono::milliseconds timeout) {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGCHLD);
+  timespec ts{static_cast<time_t>(timeout.count() / 1000), static_cast<long>((timeout.count() % 1000) * 1000000)};
+  const int signo = sigtimedwait(&set, nullptr, &ts);
+  return signo > 0 ? signo : 0;
+}
+
+std::string signal_name(int signo) { return signo == SIGINT ? "SIGINT" : signo == SIGTERM ? "SIGTERM" : "a signal"; }
+
+struct Supervised {
+  std::unique_ptr<ChildProcess> process;
+  int restarts = 0;
+  double next_backoff_s = 0;
+  std::optional<Clock::time_point> restart_at;
+  bool failed_for_good = false;
+};
+
+std::string host_state_name(runtime::HostState state) {
+  switch (state) {
+    case runtime::HostState::kCreated: return "created";
+    case runtime::HostState::kRunning: return "running";
+    case runtime::HostState::kDone: return "done";
+    case runtime::HostState::kFailed: return "FAILED";
+    case runtime::HostState::kStopped: return "stopped";
+  }
+  return "?";
+}
+
+}  // namespace
+
+void block_launcher_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGCHLD);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+}
+
+int run_launch(LaunchConfig& config) {
+  const runtime::Logger log("", "launcher");
+  const int domain = runtime::effective_domain_id(config.dds);
+  log.info("config " + config.path + ": " + std::to_string(config.components.size()) + " component(s), DDS domain " +
+           std::to_string(domain) + ", profile " + config.dds.participant_profile);
+
+  // Inline components share one participant; own-process ones get theirs in the child.
+  std::shared_ptr<runtime::Participant> participant;
+  std::vector<std::unique_ptr<runtime::ComponentHost>> hosts;
+  std::map<std::string, Supervised> children;
+  bool any_failed = false;
+
+  for (ComponentSpec& spec : config.components) {
+    if (spec.own_process) {
+      Supervised s;
+      s.process = std::make_unique<ChildProcess>(spec.full_name(), config.path);
+      s.next_backoff_s = config.restart.backoff_initial_s;
+      children.emplace(spec.full_name(), std::move(s));
+      continue;
+    }
+    if (!participant) participant = std::make_shared<runtime::Participant>(config.dds, "semmap-launch");
+    runtime::ComponentContext context{spec.robot_id, spec.name, participant, runtime::Logger(spec.robot_id, spec.name)};
+    hosts.push_back(std::make_unique<runtime::ComponentHost>(std::move(spec.configured), spec.type, std::move(context)));
+  }
+  for (auto& [name, child] : children) {
+    try {
+      child.process->spawn();
+      runtime::Logger(name.substr(0, name.find('/')), name.substr(name.find('/') + 1))
+          .info("process started (pid " + std::to_string(child.process->pid()) + ")");
+    } catch (const std::exception& e) {
+      log.error(name + ": " + e.what());
+      child.failed_for_good = true;
+      any_failed = true;
+    }
+  }
+  for (auto& host : hosts) host->start();
+
+  const std::set<std::string> wait_for(config.run_until_done.begin(), config.run_until_done.end());
+  std::optional<Clock::time_point> stop_at;
+  std::string stop_reason;
+  while (true) {
+    const int signo = wait_signal(50ms);
+    if (signo == SIGINT || signo == SIGTERM) {
+      stop_reason = "received " + signal_name(signo);
+      break;
+    }
+    // Reap every child that ended, and schedule its restart.
+    pid_t pid;
+    int status;
+    while ((pid = ::waitpid(-1, &status, WNOHANG)) > 0) {
+      for (auto& [name, child] : children) {
+        if (child.process->pid() != pid) continue;
+        const bool was_done = child.process->reported_done();
+        const std::string how = child.process->on_exit(status);
+        const runtime::Logger who(name.substr(0, name.find('/')), name.substr(name.find('/') + 1));
+        if (child.process->exited_cleanly() && was_done) {
+          who.info("process " + how + " after finishing");
+          continue;
+        }
+        if (Clock::now() - child.process->started_at() > std::chrono::duration<double>(config.restart.reset_after_s)) {
+          child.next_backoff_s = config.restart.backoff_initial_s;
+        }
+        if (child.restarts >= config.restart.max_restarts) {
+          who.error("process " + how + "; restarted " + std::to_string(child.restarts) + " time(s) already: failed for good");
+          child.failed_for_good = true;
+          any_failed = true;
+          continue;
+        }
+        who.warn("process " + how + "; restarting in " + std::to_string(child.next_backoff_s) + " s (restart " +
+                 std::to_string(child.restarts + 1) + " of at most " + std::to_string(config.restart.max_restarts) + ")");
+        child.restart_at = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                              std::chrono::duration<double>(child.next_backoff_s));
+        child.next_backoff_s = std::min(child.next_backoff_s * 2, config.restart.backoff_max_s);
+      }
+    }
+    for (auto& [name, child] : children) {
+      if (child.restart_at && Clock::now() >= *child.restart_at) {
+        child.restart_at.reset();
+        ++child.restarts;
+        try {
+          child.process->spawn();
+          runtime::Logger(name.substr(0, name.find('/')), name.substr(name.find('/') + 1))
+              .info("process restarted (pid " + std::to_string(child.process->pid()) + ", restart " +
+                    std::to_string(child.restarts) + ")");
+        } catch (const std::exception& e) {
+          log.error(name + ": " + e.what());
+          child.failed_for_good = true;
+          any_failed = true;
+        }
+      }
+      child.process->poll_done();
+    }
+
+    // Completion: every component in run_until_done has finished (or can no longer finish).
+    std::size_t finished = 0, unfinishable = 0, alive = 0;
+    for (auto& host : hosts) {
+      const runtime::HostState state = host->poll();
+      const std::string full = host->context().robot_id + "/" + host->context().name;
+      if (state == runtime::HostState::kFailed) any_failed = true;
+      if (state == runtime::HostState::kRunning || state == runtime::HostState::kDone) ++alive;
+      if (!wait_for.count(full)) continue;
+      if (state == runtime::HostState::kDone) ++finished;
+      if (state == runtime::HostState::kFailed) ++unfinishable;
+    }
+    for (auto& [name, child] : children) {
+      if (!child.failed_for_good) ++alive;
+      if (!wait_for.count(name)) continue;
+      if (child.process->reported_done()) ++finished;
+      if (child.failed_for_good) ++unfinishable;
+    }
+    if (alive == 0) {
+      stop_reason = "no component is running";
+      break;
+    }
+    if (!wait_for.empty() && unfinishable > 0) {
+      stop_reason = "a component the run waits for has failed";
+      break;
+    }
+    if (!wait_for.empty() && finished == wait_for.size()) {
+      if (!stop_at) {
+        stop_at = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config.linger_s));
+        log.info("every component in run_until_done has finished; stopping in " + std::to_string(config.linger_s) + " s");
+      } else if (Clock::now() >= *stop_at) {
+        stop_reason = "run complete";
+        break;
+      }
+    }
+  }
+
+  log.info("stopping: " + stop_reason);
+  for (auto& host : hosts) host->stop();
+  for (auto& [name, child] : children) child.process->signal(SIGTERM);
+  const auto deadline = Clock::now() + 5s;
+  auto any_running = [&] {
+    return std::any_of(children.begin(), children.end(), [](const auto& c) { return c.second.process->running(); });
+  };
+  while (any_running() && Clock::now() < deadline) {
+    pid_t pid;
+    int status;
+    while ((pid = ::waitpid(-1, &status, WNOHANG)) > 0) {
+      for (auto& [name, child] : children) {
+        if (child.process->pid() == pid) {
+          const std::string how = child.process->on_exit(status);
+          if (!child.process->exited_cleanly()) {
+            log.warn(name + ": process " + how + " while stopping");
+          }
+        }
+      }
+    }
+    if (any_running()) wait_signal(20ms);
+  }
+  for (auto& [name, child] : children) {
+    if (child.process->running()) {
+      log.warn(name + ": did not stop within 5 s; killing it");
+      child.process->signal(SIGKILL);
+      int status;
+      ::waitpid(child.process->pid(), &status, 0);
+      child.process->on_exit(status);
+    }
+  }
+
+  for (auto& host : hosts) {
+    if (host->state() == runtime::HostState::kFailed) any_failed = true;
+    log.info("summary: " + host->context().robot_id + "/" + host->context().name + " " + host_state_name(host->state()) +
+             (host->failure_message().empty() ? "" : ": " + host->failure_message()));
+  }
+  for (auto& [name, child] : children) {
+    log.info("summary: " + name + (child.failed_for_good ? " FAILED for good" : child.process->reported_done() ? " done" : " stopped") +
+             ", " + std::to_string(child.restarts) + " restart(s)");
+  }
+  hosts.clear();
+  participant.reset();
+  log.info(any_failed ? "finished with failures" : "finished");
+  return any_failed ? 1 : 0;
+}
+
+int run_single_component(LaunchConfig& config, const std::string& full_name, int control_fd) {
+  auto it = std::find_if(config.components.begin(), config.components.end(),
+                         [&](const ComponentSpec& s) { return s.full_name() == full_name; });
+  if (it == config.components.end()) {
+    runtime::Logger("", "launcher").error("no component " + full_name + " in " + config.path);
+    return 2;
+  }
+  ComponentSpec& spec = *it;
+  auto participant = std::make_shared<runtime::Participant>(config.dds, full_name);
+  runtime::ComponentContext context{spec.robot_id, spec.name, participant, runtime::Logger(spec.robot_id, spec.name)};
+  runtime::ComponentHost host(std::move(spec.configured), spec.type, std::move(context));
+  host.start();
+  bool reported = false;
+  int exit_code = 0;
+  while (true) {
+    const int signo = wait_signal(50ms);
+    if (signo == SIGINT || signo == SIGTERM) break;
+    const runtime::HostState state = host.poll();
+    if (state == runtime::HostState::kFailed) {
+      exit_code = 1;
+      break;
+    }
+    if (state == runtime::HostState::kDone && !reported) {
+      reported = true;
+      // Stay alive after finishing: TRANSIENT_LOCAL samples live as long as their writer.
+      if (control_fd >= 0) {
+        ssize_t ignored = ::write(control_fd, "DONE\n", 5);
+        (void)ignored;
+      }
+    }
+  }
+  host.stop();
+  if (host.state() == runtime::HostState::kFailed) exit_code = 1;
+  return exit_code;
+}
+
+}  // namespace semmap::launcher
