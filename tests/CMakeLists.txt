@@ -1,1 +1,14 @@
+# System tests: real semmap-launch processes over real Fast DDS, each test on a domain of its own.
+add_library(semmap_test_harness STATIC process_harness.cpp)
+target_compile_definitions(semmap_test_harness PUBLIC SEMMAP_BINARY_DIR="${CMAKE_BINARY_DIR}")
+semmap_target_defaults(semmap_test_harness)
 
+semmap_add_test(system_tests
+  SOURCES system_test.cpp bad_input_test.cpp
+  LIBS semmap_test_harness semmap::core
+  LABELS system
+  TIMEOUT 180)
+# The tests start the launcher binary; make sure it is built first.
+if(TARGET system_tests)
+  add_dependencies(system_tests semmap-launch semmap)
+endif()

@@ -126,9 +126,14 @@ class RecorderNode : public runtime::Component {
   }
 
   CloudLog& cloud_log_locked(const std::string& robot_id, const std::string& topic, bool write_clouds) {
-    auto& log = cloud_logs_[robot_id + "/" + topic];
-    if (!log) log = std::make_unique<CloudLog>(robot_dir(robot_id) + "/" + topic, write_clouds);
-    return *log;
+    const std::string key = robot_id + "/" + topic;
+    auto it = cloud_logs_.find(key);
+    if (it == cloud_logs_.end()) {
+      // Constructed before insertion: a directory that cannot be made leaves no empty entry.
+      auto log = std::make_unique<CloudLog>(robot_dir(robot_id) + "/" + topic, write_clouds);
+      it = cloud_logs_.emplace(key, std::move(log)).first;
+    }
+    return *it->second;
   }
 
   RecorderOptions options_;

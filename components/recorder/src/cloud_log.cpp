@@ -29,7 +29,8 @@ void CloudLog::add(const PointCloud& cloud) {
     std::snprintf(name, sizeof(name), "/%06llu.pcd", static_cast<unsigned long long>(count_));
     write_pcd(directory_ + name, cloud);
   }
-  index_ << cloud.seq << ',' << cloud.stamp_ns << ',' << cloud.size() << ',' << xyz_crc32(cloud) << '\n';
+  // Flushed per row, so the index can be followed while the recorder runs.
+  index_ << cloud.seq << ',' << cloud.stamp_ns << ',' << cloud.size() << ',' << xyz_crc32(cloud) << '\n' << std::flush;
   if (!index_) throw std::runtime_error(directory_ + "/index.csv: write failed");
   ++count_;
 }
