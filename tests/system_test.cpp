@@ -200,7 +200,7 @@ TEST(System, KilledComponentProcessIsRestartedAndTheFlowResumes) {
              "      - name: player\n"
              "        type: player\n"
              "        process: own\n"
-             "        params: {source: pcd_directory, path: " + dir + "/scans, rate_hz: 25, loops: 0}\n"
+             "        params: {source: pcd_directory, path: " + dir + "/scans, rate_hz: 25, loops: 0, wait_for_readers: 1}\n"
              "      - name: recorder\n"
              "        type: recorder\n"
              "        params:\n"
@@ -219,7 +219,7 @@ TEST(System, KilledComponentProcessIsRestartedAndTheFlowResumes) {
       << launcher.log();
   EXPECT_NE(launcher.log().find("killed by SIGKILL; restarting"), std::string::npos) << launcher.log();
 
-  // The new process plays from its first scan again: seq restarts at 0 after the kill.
+  // The new process waits for the recorder and plays from its first scan: seq restarts at 0.
   const std::size_t before = csv_rows(index).size();
   ASSERT_TRUE(eventually([&] { return csv_rows(index).size() >= before + 10; }, 30s)) << launcher.log();
   const std::vector<IndexRow> rows = index_rows(index);
