@@ -138,8 +138,8 @@ int run_ping(std::shared_ptr<Participant> participant, const Options& o, const c
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   const double mib = o.stream * (3.0 * kPoints * sizeof(float)) / (1024.0 * 1024.0);
-  std::printf("| %s | %.3f | %.3f | %.3f | %.0f | %.0f |\n", label, rtt_ms[rtt_ms.size() / 2],
-              rtt_ms[rtt_ms.size() * 9 / 10], rtt_ms.back(), mib / seconds, o.stream / seconds);
+  std::printf("| %s | %.3f | %.3f | %.3f | %.0f |\n", label, rtt_ms[rtt_ms.size() / 2],
+              rtt_ms[rtt_ms.size() * 9 / 10], rtt_ms.back(), mib / seconds);
   std::fflush(stdout);
   return 0;
 }
@@ -231,8 +231,8 @@ int main(int argc, char** argv) {
   std::printf("1 MiB clouds (%zu points, %zu bytes of xyz), %d round trips (median, p90, max after warm-up),"
               " then a lossless stream of %d\n\n",
               kPoints, 3 * kPoints * sizeof(float), o.round_trips, o.stream);
-  std::printf("| path | RTT median ms | RTT p90 ms | RTT max ms | stream MiB/s | stream clouds/s |\n");
-  std::printf("|---|---|---|---|---|---|\n");
+  std::printf("| path | RTT median ms | RTT p90 ms | RTT max ms | stream MiB/s |\n");
+  std::printf("|---|---|---|---|---|\n");
   std::fflush(stdout);
   int failures = 0;
   Options local = o;
