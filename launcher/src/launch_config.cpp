@@ -2,13 +2,15 @@
 
 #include <set>
 
+#include "semmap/core/format.hpp"
+
 namespace semmap::launcher {
 
 std::optional<OptionError> RestartPolicy::Validate() const {
   if (auto e = require_non_negative("max_restarts", max_restarts)) return e;
   if (auto e = require_positive("backoff_initial_s", backoff_initial_s)) return e;
   if (backoff_max_s < backoff_initial_s) {
-    return OptionError{"backoff_max_s", "must be >= backoff_initial_s (got " + std::to_string(backoff_max_s) + ")"};
+    return OptionError{"backoff_max_s", "must be >= backoff_initial_s (got " + format_number(backoff_max_s) + ")"};
   }
   if (auto e = require_positive("reset_after_s", reset_after_s)) return e;
   return std::nullopt;

@@ -13,6 +13,7 @@
 #include <set>
 
 #include "child_process.hpp"
+#include "semmap/core/format.hpp"
 #include "semmap/runtime/component_host.hpp"
 
 namespace semmap::launcher {
@@ -133,7 +134,7 @@ int run_launch(LaunchConfig& config) {
           any_failed = true;
           continue;
         }
-        who.warn("process " + how + "; restarting in " + std::to_string(child.next_backoff_s) + " s (restart " +
+        who.warn("process " + how + "; restarting in " + format_number(child.next_backoff_s) + " s (restart " +
                  std::to_string(child.restarts + 1) + " of at most " + std::to_string(config.restart.max_restarts) + ")");
         child.restart_at = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                               std::chrono::duration<double>(child.next_backoff_s));
@@ -186,7 +187,7 @@ int run_launch(LaunchConfig& config) {
     if (!wait_for.empty() && finished == wait_for.size()) {
       if (!stop_at) {
         stop_at = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config.linger_s));
-        log.info("every component in run_until_done has finished; stopping in " + std::to_string(config.linger_s) + " s");
+        log.info("every component in run_until_done has finished; stopping in " + format_number(config.linger_s) + " s");
       } else if (Clock::now() >= *stop_at) {
         stop_reason = "run complete";
         break;
@@ -228,8 +229,12 @@ int run_launch(LaunchConfig& config) {
 
   for (auto& host : hosts) {
     if (host->state() == runtime::HostState::kFailed) any_failed = true;
-    log.info("summary: " + host->context().robot_id + "/" + host->context().name + " " + host_state_name(host->state()) +
-             (host->failure_message().empty() ? "" : ": " + host->failure_message()));
+    const std::string state = host->finished() && host->state() == runtime::HostState::kStopped
+                                  ? "done"
+                                  : host_state_name(host->state());
+    const std::string detail = host->failure_message().empty() ? host->progress() : host->failure_message();
+    log.info("summary: " + host->context().robot_id + "/" + host->context().name + " " + state +
+             (detail.empty() ? "" : ": " + detail));
   }
   for (auto& [name, child] : children) {
     log.info("summary: " + name + (child.failed_for_good ? " FAILED for good" : child.process->reported_done() ? " done" : " stopped") +

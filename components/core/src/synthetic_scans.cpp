@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "semmap/core/format.hpp"
+
 namespace semmap {
 namespace {
 
@@ -64,7 +66,7 @@ std::optional<OptionError> SyntheticScanOptions::Validate() const {
   if (auto e = require_positive("max_range_m", max_range_m)) return e;
   const double travelled = speed_mps * (scan_count - 1) / scan_rate_hz;
   if (1.0 + travelled > room_length_m - 1.0) {
-    return OptionError{"scan_count", "the route (" + std::to_string(travelled) +
+    return OptionError{"scan_count", "the route (" + format_number(travelled) +
                                          " m at speed_mps / scan_rate_hz per scan) leaves the room"};
   }
   return std::nullopt;

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <thread>
 
+#include "semmap/core/format.hpp"
 #include "semmap/player/scan_source.hpp"
 #include "semmap/runtime/convert.hpp"
 #include "semmap/runtime/writer.hpp"
@@ -36,7 +37,7 @@ class PlayerNode : public runtime::Component {
           std::make_unique<runtime::Writer<msg::TrajectoryPubSubType>>(context.participant, runtime::topics::kGroundTruth);
       truth_writer_->write(runtime::to_msg(*truth, context.robot_id, "map", truth->empty() ? 0 : truth->back().stamp_ns));
     }
-    context.logger.info("playing " + std::to_string(source_->size()) + " scans at " + std::to_string(options_.rate_hz) +
+    context.logger.info("playing " + std::to_string(source_->size()) + " scans at " + format_number(options_.rate_hz) +
                         " Hz, " + (options_.loops == 0 ? std::string("looping") : std::to_string(options_.loops) + " pass(es)"));
     thread_ = std::thread([this] { play(); });
   }
@@ -71,7 +72,7 @@ class PlayerNode : public runtime::Component {
     while (scan_writer_->matched_readers() < options_.wait_for_readers) {
       if (std::chrono::steady_clock::now() > deadline) {
         report_failure("no " + std::to_string(options_.wait_for_readers) + " reader(s) of semmap/scans within " +
-                       std::to_string(options_.wait_timeout_s) + " s");
+                       format_number(options_.wait_timeout_s) + " s");
         return false;
       }
       if (!sleep_until(std::chrono::steady_clock::now() + 20ms)) return false;

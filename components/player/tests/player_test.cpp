@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "semmap/core/io_error.hpp"
+#include "semmap/core/kitti.hpp"
 #include "semmap/core/pcd.hpp"
 #include "semmap/core/tum.hpp"
 #include "semmap/player/scan_source.hpp"
@@ -38,6 +39,19 @@ TEST_F(ScanDirectory, PlaysFilesInNameOrder) {
   ASSERT_EQ(source->size(), 3u);
   EXPECT_EQ(source->load(2).points[0], Eigen::Vector3f(2, 0, 0));
   EXPECT_FALSE(source->ground_truth().has_value());
+}
+
+TEST_F(ScanDirectory, PlaysKittiBinFiles) {
+  PointCloud cloud;
+  cloud.points = {{1, 2, 3}};
+  cloud.intensity = {0.5f};
+  write_kitti_bin((dir_ / "000001.bin").string(), cloud);
+  write_kitti_bin((dir_ / "000000.bin").string(), PointCloud{});
+  auto source = open_scan_source(read_player_options(params("source: kitti_directory\npath: " + dir_.string() + "\n")));
+  ASSERT_EQ(source->size(), 2u);  // the .pcd files beside them are not KITTI scans
+  EXPECT_TRUE(source->load(0).empty());
+  EXPECT_EQ(source->load(1).points, cloud.points);
+  EXPECT_EQ(source->load(1).intensity, cloud.intensity);
 }
 
 TEST_F(ScanDirectory, MalformedScanIsReportedWithItsFile) {

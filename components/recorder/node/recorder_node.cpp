@@ -111,7 +111,9 @@ class RecorderNode : public runtime::Component {
     if (status_csv_.is_open()) status_csv_.flush();
   }
 
-  std::string progress() const override { return "recorded " + std::to_string(counters_.samples_in) + " samples"; }
+  std::string progress() const override {
+    return "recorded " + std::to_string(counters_.samples_in) + " samples to " + options_.out_dir;
+  }
 
  private:
   std::string robot_dir(const std::string& robot_id) {

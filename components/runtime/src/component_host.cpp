@@ -62,6 +62,7 @@ HostState ComponentHost::poll() {
     publish_status();
   } else if (component_->done()) {
     state_ = HostState::kDone;
+    finished_ = true;
     context_.logger.info("done" + (component_->progress().empty() ? "" : " (" + component_->progress() + ")"));
     publish_status();
   }

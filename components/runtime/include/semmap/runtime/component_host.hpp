@@ -34,6 +34,10 @@ class ComponentHost {
   HostState state() const { return state_; }
   const std::string& failure_message() const { return failure_message_; }
   const ComponentContext& context() const { return context_; }
+  // The component's own progress note ("published 40 scans, ...").
+  std::string progress() const { return component_->progress(); }
+  // True once the component reported done (it stays true after the stop).
+  bool finished() const { return finished_; }
 
  private:
   void publish_status();
@@ -50,6 +54,7 @@ class ComponentHost {
   std::mutex poll_mutex_;  // serialises state changes between the heartbeat and the launcher
   std::condition_variable wake_;
   bool stopping_ = false;
+  std::atomic<bool> finished_{false};
   std::thread heartbeat_;
 };
 
