@@ -14,8 +14,10 @@ function(semmap_target_defaults target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(SEMMAP_SANITIZE)
+    # The sanitizers' instrumentation defeats GCC's flow analysis, which then reports false
+    # -Wmaybe-uninitialized inside libstdc++ (std::regex, std::function); the Release build keeps it.
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                             -fno-sanitize-recover=undefined)
+                                             -fno-sanitize-recover=undefined -Wno-maybe-uninitialized)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
 endfunction()
@@ -29,6 +31,17 @@ function(semmap_add_library name)
   target_include_directories(semmap_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(semmap_${name} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
   semmap_target_defaults(semmap_${name})
+endfunction()
+
+# semmap_add_node(NAME SOURCES ... [LIBS ...])
+# The DDS adapter of component NAME: target semmap_NAME_node, linking semmap::NAME and the runtime.
+# Its header (node/NAME_node.hpp) declares the register function the launcher calls.
+function(semmap_add_node name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_library(semmap_${name}_node ${ARG_SOURCES})
+  target_include_directories(semmap_${name}_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
+  target_link_libraries(semmap_${name}_node PUBLIC semmap::${name} semmap::runtime ${ARG_LIBS})
+  semmap_target_defaults(semmap_${name}_node)
 endfunction()
 
 # semmap_add_test(NAME SOURCES ... LIBS ... [LABELS ...] [TIMEOUT s])

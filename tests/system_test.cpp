@@ -205,7 +205,7 @@ TEST(System, KilledComponentProcessIsRestartedAndTheFlowResumes) {
              "        type: recorder\n"
              "        params:\n"
              "          out_dir: " + dir + "/out\n"
-             "          topics: [{topic: semmap/scans, write_clouds: false}]\n");
+             "          topics: [{topic: semmap/scans, write_clouds: false}, {topic: semmap/status}]\n");
   LaunchedProcess launcher({launcher_path(), dir + "/launch.yaml"}, unique_domain_id(), dir + "/launch.log");
   const std::string index = dir + "/out/robot1/scans/index.csv";
   ASSERT_TRUE(eventually([&] { return csv_rows(index).size() >= 10; }, 30s)) << launcher.log();
@@ -227,9 +227,39 @@ TEST(System, KilledComponentProcessIsRestartedAndTheFlowResumes) {
   for (std::size_t i = 1; i < rows.size(); ++i) restarted_from_zero |= rows[i].seq == 0 && rows[i - 1].seq > 0;
   EXPECT_TRUE(restarted_from_zero);
 
+  // Heartbeats of both components, the player's from its own process, arrive on semmap/status.
+  const std::string status = read_file(dir + "/out/status.csv");
+  EXPECT_NE(status.find(",robot1,player,player,1,"), std::string::npos) << status;
+  EXPECT_NE(status.find(",robot1,recorder,recorder,1,"), std::string::npos) << status;
+
+  std::smatch restarted;
+  const std::string after = launcher.log();
+  ASSERT_TRUE(std::regex_search(after, restarted, std::regex(R"(robot1/player: process restarted \(pid (\d+))")));
+  const pid_t new_child = std::stoi(restarted[1]);
   launcher.signal(SIGTERM);
   EXPECT_EQ(launcher.wait(20s), 0) << launcher.log();
-  EXPECT_FALSE(eventually([&] { return kill(child, 0) == 0; }, 100ms));
+  EXPECT_NE(launcher.log().find("robot1/recorder: stopped"), std::string::npos);
+  EXPECT_EQ(kill(new_child, 0), -1) << "the restarted player outlived the launcher";
+  fs::remove_all(dir);
+}
+
+TEST(System, AProcessThatKeepsDyingFailsForGoodAfterItsRestarts) {
+  const std::string dir = make_temp_dir("restarts");
+  // Nobody reads semmap/scans, so this player fails 0.2 s after every start.
+  write_file(dir + "/launch.yaml",
+             "launch:\n  restart: {max_restarts: 2, backoff_initial_s: 0.1, backoff_max_s: 0.4}\n"
+             "robots:\n"
+             "  - id: robot1\n"
+             "    components:\n"
+             "      - {type: player, process: own, params: {wait_for_readers: 1, wait_timeout_s: 0.2}}\n");
+  LaunchedProcess launcher({launcher_path(), dir + "/launch.yaml"}, unique_domain_id(), dir + "/launch.log");
+  EXPECT_EQ(launcher.wait(60s), 1) << launcher.log();
+  const std::string log = launcher.log();
+  EXPECT_NE(log.find("ERROR robot1/player: failed: no 1 reader(s) of semmap/scans within 0.2 s"), std::string::npos) << log;
+  EXPECT_NE(log.find("exited with code 1; restarting in 0.1 s (restart 1 of at most 2)"), std::string::npos) << log;
+  EXPECT_NE(log.find("exited with code 1; restarting in 0.2 s (restart 2 of at most 2)"), std::string::npos) << log;
+  EXPECT_NE(log.find("exited with code 1; restarted 2 time(s) already: failed for good"), std::string::npos) << log;
+  EXPECT_NE(log.find("summary: robot1/player FAILED for good, 2 restart(s)"), std::string::npos) << log;
   fs::remove_all(dir);
 }
 

@@ -23,6 +23,13 @@ namespace {
 
 std::string leaf(const std::string& topic) { return topic.substr(topic.find_last_of('/') + 1); }
 
+// The inside of a quoted CSV field: quotes doubled.
+std::string csv_quoted(const std::string& text) {
+  std::string out;
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out;
+}
+
 class RecorderNode : public runtime::Component {
  public:
   void configure(const config::Node& params) override {
@@ -90,7 +97,7 @@ class RecorderNode : public runtime::Component {
                 }
                 status_csv_ << m.header().stamp_ns() << ',' << m.robot_id() << ',' << m.component_name() << ','
                             << m.type() << ',' << static_cast<int>(m.state()) << ',' << m.samples_in() << ','
-                            << m.samples_out() << ",\"" << m.message() << "\"\n";
+                            << m.samples_out() << ",\"" << csv_quoted(m.message()) << "\"\n" << std::flush;
                 counters_.samples_in++;
               },
               std::nullopt, on_error));
