@@ -4,3 +4,11 @@ add_executable(dds_bench dds_bench.cpp)
 target_link_libraries(dds_bench PRIVATE semmap::runtime)
 target_compile_definitions(dds_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 semmap_target_defaults(dds_bench)
+
+# File loading beside PCL's readers (PCL is used by benchmarks and, later, few algorithm files).
+find_package(PCL REQUIRED COMPONENTS common io)
+add_executable(io_bench io_bench.cpp)
+target_link_libraries(io_bench PRIVATE semmap::core ${PCL_LIBRARIES})
+target_include_directories(io_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(io_bench PRIVATE ${PCL_DEFINITIONS})
+semmap_target_defaults(io_bench)

@@ -1,9 +1,16 @@
 # Core: geometry types, file formats, strict configuration. No DDS, no PCL.
+find_package(ZLIB REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+
 semmap_add_library(core
-  SOURCES src/config.cpp src/pcd.cpp src/lzf.cpp src/kitti.cpp src/tum.cpp src/synthetic_scans.cpp src/checksum.cpp
-  PUBLIC_LIBS Eigen3::Eigen yaml-cpp)
+  SOURCES src/config.cpp src/pcd.cpp src/lzf.cpp src/kitti.cpp src/tum.cpp src/synthetic_scans.cpp
+          src/checksum.cpp src/ply.cpp src/mapped_file.cpp
+  PUBLIC_LIBS Eigen3::Eigen yaml-cpp
+  PRIVATE_LIBS ZLIB::ZLIB opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json)
+target_include_directories(semmap_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 set_target_properties(semmap_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 semmap_add_test(core_tests
-  SOURCES tests/config_test.cpp tests/pcd_test.cpp tests/tum_kitti_test.cpp tests/synthetic_scans_test.cpp tests/checksum_test.cpp
+  SOURCES tests/config_test.cpp tests/pcd_test.cpp tests/tum_kitti_test.cpp tests/synthetic_scans_test.cpp
+          tests/checksum_test.cpp tests/ply_test.cpp
   LIBS semmap::core)

@@ -11,6 +11,7 @@
 
 #include "semmap/core/io_error.hpp"
 #include "semmap/core/lzf.hpp"
+#include "semmap/core/mapped_file.hpp"
 
 namespace semmap {
 namespace {
@@ -55,7 +56,7 @@ std::size_t parse_count(const std::string& word, const std::string& file, std::s
   return value;
 }
 
-Header parse_header(const std::string& bytes, const std::string& file) {
+Header parse_header(std::string_view bytes, const std::string& file) {
   Header h;
   std::size_t pos = 0;
   std::size_t line_no = 0;
@@ -64,7 +65,7 @@ Header parse_header(const std::string& bytes, const std::string& file) {
   while (pos < bytes.size()) {
     std::size_t eol = bytes.find('\n', pos);
     if (eol == std::string::npos) eol = bytes.size();
-    std::string line = bytes.substr(pos, eol - pos);
+    std::string line(bytes.substr(pos, eol - pos));
     pos = eol + 1;
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -186,7 +187,7 @@ double read_value(const unsigned char* p, const Field& f) {
 
 }  // namespace
 
-PointCloud parse_pcd(const std::string& bytes, const std::string& file) {
+PointCloud parse_pcd(std::string_view bytes, const std::string& file) {
   Header h = parse_header(bytes, file);
   const int ix = find_field(h, "x"), iy = find_field(h, "y"), iz = find_field(h, "z");
   if (ix < 0 || iy < 0 || iz < 0) throw ParseError(file, 0, "the fields x, y and z are required");
@@ -218,7 +219,7 @@ PointCloud parse_pcd(const std::string& bytes, const std::string& file) {
       }
       std::size_t eol = bytes.find('\n', pos);
       if (eol == std::string::npos) eol = bytes.size();
-      std::string line = bytes.substr(pos, eol - pos);
+      std::string line(bytes.substr(pos, eol - pos));
       pos = eol + 1;
       ++line_no;
       auto words = split(line);
@@ -266,6 +267,19 @@ PointCloud parse_pcd(const std::string& bytes, const std::string& file) {
 
   cloud.points.resize(h.points);
   if (ii >= 0) cloud.intensity.resize(h.points);
+  const bool packed_xyz = h.data == "binary" && h.fields[ix].size == 4 && h.fields[iy].size == 4 &&
+                          h.fields[iz].size == 4 && h.fields[iy].offset == h.fields[ix].offset + 4 &&
+                          h.fields[iz].offset == h.fields[ix].offset + 8;
+  if (packed_xyz && (ii < 0 || (h.fields[ii].type == 'F' && h.fields[ii].size == 4))) {
+    // The common layout (float32 x y z [...]): copy records without per-value dispatch.
+    const std::size_t x_offset = h.fields[ix].offset;
+    for (std::size_t p = 0; p < h.points; ++p) {
+      const unsigned char* record = data + p * h.record_size;
+      std::memcpy(static_cast<void*>(cloud.points[p].data()), record + x_offset, 12);
+      if (ii >= 0) std::memcpy(&cloud.intensity[p], record + h.fields[ii].offset, 4);
+    }
+    return cloud;
+  }
   for (std::size_t p = 0; p < h.points; ++p) {
     // binary is an array of records; binary_compressed stores each field as one contiguous block.
     auto at = [&](int field) -> const unsigned char* {
@@ -282,10 +296,8 @@ PointCloud parse_pcd(const std::string& bytes, const std::string& file) {
 }
 
 PointCloud read_pcd(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(path, 0, "cannot open the file");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return parse_pcd(bytes, path);
+  const MappedFile file(path);
+  return parse_pcd(file.bytes(), path);
 }
 
 void write_pcd(const std::string& path, const PointCloud& cloud) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "corpus.hpp"
 #include "semmap/core/io_error.hpp"
 
 namespace semmap {
@@ -87,6 +88,40 @@ TEST(Pcd, TruncationAtEveryByteNeverCrashes) {
   }
   EXPECT_EQ(rejected, bytes.size());  // every strict prefix is incomplete
   std::filesystem::remove(path);
+}
+
+TEST(Pcd, CorpusOfMutatedFilesIsRejectedCleanly) {
+  const std::string ascii =
+      "VERSION .7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n1 2 3 4\n5 6 7 8\n9 10 11 12\n";
+  EXPECT_GT(testing::expect_parse_or_reject(ascii, [](const std::string& t) { parse_pcd(t, "corpus.pcd"); }), 0u);
+  const std::string path = temp_path("corpus.pcd");
+  write_pcd(path, sample_cloud(true));
+  const std::string binary = testing::read_bytes(path);
+  EXPECT_GT(testing::expect_parse_or_reject(binary, [](const std::string& t) { parse_pcd(t, "corpus.pcd"); }), 0u);
+  std::filesystem::remove(path);
+}
+
+TEST(Pcd, ReadsTheRealScans) {
+  SEMMAP_REQUIRE_SHARED_DATA(data);
+  const PointCloud source = read_pcd(data + "/scans/velodyne_pair/source.pcd");
+  const PointCloud target = read_pcd(data + "/scans/velodyne_pair/target.pcd");
+  EXPECT_EQ(source.size(), 69792u);
+  EXPECT_EQ(target.size(), 69088u);
+  EXPECT_EQ(source.intensity.size(), source.size());
+  // binary_compressed (LZF), as PCL's tutorial data ships it.
+  const PointCloud room1 = read_pcd(data + "/scans/room_pair/room_scan1.pcd");
+  const PointCloud room2 = read_pcd(data + "/scans/room_pair/room_scan2.pcd");
+  EXPECT_EQ(room1.size(), 112586u);
+  EXPECT_EQ(room2.size(), 112624u);
+  // A room a few metres across: every finite point within 20 m of the sensor.
+  std::size_t finite = 0;
+  for (const auto& p : room1.points) {
+    if (!p.allFinite()) continue;
+    ++finite;
+    ASSERT_LT(p.norm(), 20.0f);
+  }
+  EXPECT_GT(finite, 100000u);
 }
 
 }  // namespace

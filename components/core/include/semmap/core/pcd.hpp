@@ -4,15 +4,17 @@
 // skipped. Points are kept as stored, NaN included (unorganised "dense false" clouds keep them).
 
 #include <string>
+#include <string_view>
 
 #include "semmap/core/point_cloud.hpp"
 
 namespace semmap {
 
+// read_pcd maps the file into memory and parses it in place.
 // Throws ParseError naming the file (and the header line) for anything malformed: unknown DATA
 // kind, missing x/y/z, sizes that do not match, truncated data.
 PointCloud read_pcd(const std::string& path);
-PointCloud parse_pcd(const std::string& bytes, const std::string& name_for_errors);
+PointCloud parse_pcd(std::string_view bytes, const std::string& name_for_errors);
 
 // Writes DATA binary with fields x y z [intensity] and the sensor origin as VIEWPOINT.
 // Throws std::runtime_error naming the file when it cannot be written.
