@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "corpus.hpp"
 #include "semmap/core/io_error.hpp"
 #include "semmap/core/kitti.hpp"
 #include "semmap/core/tum.hpp"
@@ -41,6 +42,13 @@ TEST(Tum, RejectsBadLinesWithLineNumbers) {
             "p.txt:3: expected 8 values (timestamp tx ty tz qx qy qz qw), got 7");
   EXPECT_EQ(error("1 0 0 x 0 0 0 1\n"), "p.txt:1: value 4 is not a finite number: 'x'");
   EXPECT_EQ(error("1 0 0 0 0 0 0 2\n"), "p.txt:1: quaternion is not of unit length (|q| = 2.000000)");
+}
+
+TEST(Tum, CorpusOfMutatedFilesIsRejectedCleanly) {
+  const std::string text =
+      "# timestamp tx ty tz qx qy qz qw\n1700000000.000000001 1 2 3 0 0 0 1\n1700000000.1 1.5 2 3 0 0 0.7071068 0.7071068\n"
+      "1.7e9 0 0 0 1 0 0 0\n";
+  EXPECT_GT(testing::expect_parse_or_reject(text, [](const std::string& t) { parse_tum(t, "corpus.tum"); }), 0u);
 }
 
 TEST(Kitti, RoundTripAndSizeCheck) {
