@@ -7,6 +7,7 @@
 #include "semmap/core/io_error.hpp"
 #include "semmap/core/kitti.hpp"
 #include "semmap/core/pcd.hpp"
+#include "semmap/core/ply.hpp"
 #include "semmap/core/synthetic_scans.hpp"
 #include "semmap/core/tum.hpp"
 
@@ -32,8 +33,10 @@ int synth_scans(const std::string& out_dir, const semmap::SyntheticScanOptions& 
 
 int info(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".pcd" || ext == ".bin") {
-    const semmap::PointCloud cloud = ext == ".pcd" ? semmap::read_pcd(path) : semmap::read_kitti_bin(path);
+  if (ext == ".pcd" || ext == ".bin" || ext == ".ply") {
+    const semmap::PointCloud cloud = ext == ".pcd"   ? semmap::read_pcd(path)
+                                     : ext == ".ply" ? semmap::read_ply(path)
+                                                     : semmap::read_kitti_bin(path);
     Eigen::Vector3f lo = Eigen::Vector3f::Constant(INFINITY), hi = Eigen::Vector3f::Constant(-INFINITY);
     std::size_t finite = 0;
     for (const auto& p : cloud.points) {
@@ -61,7 +64,7 @@ int info(const std::string& path) {
     std::cout << "\n";
     return 0;
   }
-  std::cerr << "semmap info: " << path << ": unknown file kind (.pcd, .bin, .tum or .txt)\n";
+  std::cerr << "semmap info: " << path << ": unknown file kind (.pcd, .ply, .bin, .tum or .txt)\n";
   return 2;
 }
 
@@ -79,7 +82,7 @@ int main(int argc, char** argv) {
   synth->add_option("--points-per-ring", synth_options.points_per_ring, "azimuth steps per lidar ring")->capture_default_str();
   synth->add_option("--rings", synth_options.rings, "lidar rings")->capture_default_str();
 
-  auto* info_cmd = app.add_subcommand("info", "summarise a point cloud (.pcd, KITTI .bin) or a TUM trajectory");
+  auto* info_cmd = app.add_subcommand("info", "summarise a point cloud (.pcd, .ply, KITTI .bin) or a TUM trajectory");
   std::string info_path;
   info_cmd->add_option("file", info_path, "the file")->required();
 
