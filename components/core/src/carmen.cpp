@@ -1,0 +1,300 @@
+#include "semmap/core/carmen.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+#include <string_view>
+#include <system_error>
+
+// next_in as a pointer to const: the input buffer is never written through.
+#define ZLIB_CONST
+#include <zlib.h>
+
+#include "semmap/core/io_error.hpp"
+
+namespace semmap {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr std::size_t kMaxInflatedBytes = std::size_t{1} << 30;  // a gzip bomb stops here, not in the allocator
+
+bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+
+void split_words(std::string_view line, std::vector<std::string_view>& words) {
+  words.clear();
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && is_blank(line[i])) ++i;
+    const std::size_t begin = i;
+    while (i < line.size() && !is_blank(line[i])) ++i;
+    if (i > begin) words.push_back(line.substr(begin, i - begin));
+  }
+}
+
+// std::from_chars: locale-independent, and it takes the whole word or nothing (no "0x10", no "1,2").
+bool parse_finite(std::string_view word, double& value) {
+  const char* end = word.data() + word.size();
+  const auto [ptr, ec] = std::from_chars(word.data(), end, value);
+  return ec == std::errc() && ptr == end && std::isfinite(value);
+}
+
+class LineParser {
+ public:
+  LineParser(const std::string& file, std::size_t line, std::string kind)
+      : file_(file), line_(line), kind_(std::move(kind)) {}
+
+  [[noreturn]] void fail(const std::string& reason) const { throw ParseError(file_, line_, kind_ + ": " + reason); }
+
+  double number(std::string_view word, const std::string& what) const {
+    double value = 0.0;
+    if (!parse_finite(word, value)) fail(what + " is not a finite number: '" + std::string(word) + "'");
+    return value;
+  }
+
+ private:
+  const std::string& file_;
+  std::size_t line_;
+  std::string kind_;
+};
+
+LaserScan2D parse_flaser(const std::vector<std::string_view>& f, const LineParser& p) {
+  if (f.size() < 2) p.fail("missing num_readings");
+  std::size_t n = 0;
+  {
+    const char* end = f[1].data() + f[1].size();
+    const auto [ptr, ec] = std::from_chars(f[1].data(), end, n);
+    if (ec != std::errc() || ptr != end || n < kCarmenMinReadings || n > kCarmenMaxReadings) {
+      p.fail("num_readings is not an integer in [" + std::to_string(kCarmenMinReadings) + ", " +
+             std::to_string(kCarmenMaxReadings) + "]: '" + std::string(f[1]) + "'");
+    }
+  }
+  // Checked before anything is allocated, so a huge count on a short line costs nothing.
+  if (f.size() != n + 11) {
+    p.fail("expected " + std::to_string(n + 11) + " fields for " + std::to_string(n) +
+           " readings (FLASER n r_1..r_n x y theta odom_x odom_y odom_theta ipc_timestamp ipc_hostname "
+           "logger_timestamp), got " + std::to_string(f.size()));
+  }
+  LaserScan2D scan;
+  scan.angle_min_rad = kCarmenFlaserAngleMinRad;
+  scan.angle_increment_rad = carmen_flaser_angle_increment_rad(n);
+  scan.ranges_m.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string what = "range " + std::to_string(i + 1);
+    const double r = p.number(f[2 + i], what);
+    // Finite as a float too: 1e39 is a double but not a float.
+    if (!std::isfinite(static_cast<float>(r))) p.fail(what + " is not a finite number: '" + std::string(f[2 + i]) + "'");
+    if (r < 0.0) p.fail(what + " is negative: '" + std::string(f[2 + i]) + "'");
+    scan.ranges_m[i] = static_cast<float>(r);
+  }
+  const std::size_t k = 2 + n;
+  scan.laser_pose = {p.number(f[k], "x"), p.number(f[k + 1], "y"), p.number(f[k + 2], "theta")};
+  scan.odom_pose = {p.number(f[k + 3], "odom_x"), p.number(f[k + 4], "odom_y"), p.number(f[k + 5], "odom_theta")};
+  scan.stamp_s = p.number(f[k + 6], "ipc_timestamp");
+  scan.host = std::string(f[k + 7]);
+  scan.logger_stamp_s = p.number(f[k + 8], "logger_timestamp");
+  return scan;
+}
+
+Odometry2D parse_odom(const std::vector<std::string_view>& f, const LineParser& p) {
+  if (f.size() != 10) {
+    p.fail("expected 10 fields (ODOM x y theta tv rv accel ipc_timestamp ipc_hostname logger_timestamp), got " +
+           std::to_string(f.size()));
+  }
+  Odometry2D odom;
+  odom.pose = {p.number(f[1], "x"), p.number(f[2], "y"), p.number(f[3], "theta")};
+  odom.tv_mps = p.number(f[4], "tv");
+  odom.rv_radps = p.number(f[5], "rv");
+  odom.accel_mps2 = p.number(f[6], "accel");
+  odom.stamp_s = p.number(f[7], "ipc_timestamp");
+  odom.host = std::string(f[8]);
+  odom.logger_stamp_s = p.number(f[9], "logger_timestamp");
+  return odom;
+}
+
+// Inflates a whole gzip file (several members are allowed, as gzip itself allows) through fixed-size
+// buffers; only the text grows, and only up to kMaxInflatedBytes.
+std::string gunzip(std::istream& in, const std::string& path) {
+  z_stream zs{};
+  if (inflateInit2(&zs, 16 + MAX_WBITS) != Z_OK) throw ParseError(path, 0, "cannot initialise zlib");
+  struct End {
+    z_stream* zs;
+    ~End() { inflateEnd(zs); }
+  } end_at_exit{&zs};
+
+  std::vector<char> input(1 << 16);
+  std::vector<char> output(1 << 18);
+  std::string text;
+  bool member_complete = false;
+  for (;;) {
+    if (zs.avail_in == 0) {
+      in.read(input.data(), static_cast<std::streamsize>(input.size()));
+      const auto got = static_cast<uInt>(in.gcount());
+      if (got == 0) break;
+      zs.next_in = reinterpret_cast<const Bytef*>(input.data());
+      zs.avail_in = got;
+    }
+    if (member_complete) {  // bytes after a member: they must be another member
+      inflateReset(&zs);
+      member_complete = false;
+    }
+    zs.next_out = reinterpret_cast<Bytef*>(output.data());
+    zs.avail_out = static_cast<uInt>(output.size());
+    const int rc = inflate(&zs, Z_NO_FLUSH);
+    text.append(output.data(), output.size() - zs.avail_out);
+    if (text.size() > kMaxInflatedBytes) throw ParseError(path, 0, "gzip data inflates to more than 1 GiB");
+    if (rc == Z_STREAM_END) {
+      member_complete = true;
+    } else if (rc == Z_OK || (rc == Z_BUF_ERROR && zs.avail_in == 0)) {
+      // progress made, or more input needed
+    } else {
+      throw ParseError(path, 0, std::string("corrupt gzip stream: ") + (zs.msg != nullptr ? zs.msg : zError(rc)));
+    }
+  }
+  if (in.bad()) throw ParseError(path, 0, "read error");
+  if (!member_complete) throw ParseError(path, 0, "truncated gzip stream");
+  return text;
+}
+
+void append_number(std::string& out, double value) {
+  char buffer[32];
+  const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof(buffer), value);  // shortest exact form
+  out.append(buffer, ec == std::errc() ? ptr : buffer);
+}
+
+void append_number(std::string& out, float value) {
+  char buffer[32];
+  const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  out.append(buffer, ec == std::errc() ? ptr : buffer);
+}
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("write_carmen: " + what);
+}
+
+void check_host(const std::string& host) {
+  bool ok = !host.empty();
+  for (char c : host) ok = ok && !is_blank(c) && c != '\n' && c != '\0';
+  require(ok, "host '" + host + "' is empty or not one word");
+}
+
+void append_scan(std::string& out, const LaserScan2D& scan) {
+  const std::size_t n = scan.ranges_m.size();
+  require(n >= kCarmenMinReadings && n <= kCarmenMaxReadings, "a scan has " + std::to_string(n) + " ranges");
+  // FLASER stores no angles: a scan with others would come back with the wrong geometry.
+  require(std::abs(scan.angle_min_rad - kCarmenFlaserAngleMinRad) < 1e-9 &&
+              std::abs(scan.angle_increment_rad - carmen_flaser_angle_increment_rad(n)) < 1e-12,
+          "a scan's angles are not those FLASER implies for " + std::to_string(n) + " readings");
+  require(scan.laser_pose.allFinite() && scan.odom_pose.allFinite() && std::isfinite(scan.stamp_s) &&
+              std::isfinite(scan.logger_stamp_s),
+          "a scan has a non-finite pose or stamp");
+  check_host(scan.host);
+  out += "FLASER ";
+  out += std::to_string(n);
+  for (float r : scan.ranges_m) {
+    require(std::isfinite(r) && r >= 0.0f, "a range is negative or not finite");
+    out += ' ';
+    append_number(out, r);
+  }
+  for (double v : {scan.laser_pose.x(), scan.laser_pose.y(), scan.laser_pose.z(), scan.odom_pose.x(),
+                   scan.odom_pose.y(), scan.odom_pose.z(), scan.stamp_s}) {
+    out += ' ';
+    append_number(out, v);
+  }
+  out += ' ' + scan.host + ' ';
+  append_number(out, scan.logger_stamp_s);
+  out += '\n';
+}
+
+void append_odom(std::string& out, const Odometry2D& odom) {
+  require(odom.pose.allFinite() && std::isfinite(odom.tv_mps) && std::isfinite(odom.rv_radps) &&
+              std::isfinite(odom.accel_mps2) && std::isfinite(odom.stamp_s) && std::isfinite(odom.logger_stamp_s),
+          "an odometry message has a non-finite value");
+  check_host(odom.host);
+  out += "ODOM";
+  for (double v : {odom.pose.x(), odom.pose.y(), odom.pose.z(), odom.tv_mps, odom.rv_radps, odom.accel_mps2,
+                   odom.stamp_s}) {
+    out += ' ';
+    append_number(out, v);
+  }
+  out += ' ' + odom.host + ' ';
+  append_number(out, odom.logger_stamp_s);
+  out += '\n';
+}
+
+}  // namespace
+
+// CARMEN's carmen_laser_guess_angle_increment(), the step its reader assumes for FLASER.
+double carmen_flaser_angle_increment_rad(std::size_t num_readings) {
+  switch (num_readings) {
+    case 180:
+    case 181:
+      return kPi / 180.0;
+    case 360:
+    case 361:
+      return kPi / 360.0;
+    case 400:
+    case 401:
+      return kPi / 720.0;
+    default:
+      return num_readings < 2 ? 0.0 : kPi / static_cast<double>(num_readings - 1);
+  }
+}
+
+CarmenLog parse_carmen(const std::string& text, const std::string& file) {
+  CarmenLog log;
+  const std::string_view all(text);
+  std::vector<std::string_view> words;
+  std::size_t line_no = 0;
+  for (std::size_t begin = 0; begin < all.size();) {
+    std::size_t end = all.find('\n', begin);
+    if (end == std::string_view::npos) end = all.size();
+    ++line_no;
+    split_words(all.substr(begin, end - begin), words);
+    begin = end + 1;
+    if (words.empty() || words[0].front() == '#') continue;
+    if (words[0] == "FLASER") {
+      log.front_scans.push_back(parse_flaser(words, LineParser(file, line_no, "FLASER")));
+    } else if (words[0] == "ODOM") {
+      log.odometry.push_back(parse_odom(words, LineParser(file, line_no, "ODOM")));
+    } else {
+      ++log.skipped_messages[std::string(words[0])];
+    }
+  }
+  return log;
+}
+
+CarmenLog read_carmen(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ParseError(path, 0, "cannot open the file");
+  char magic[2] = {0, 0};
+  in.read(magic, 2);
+  const bool gzip = in.gcount() == 2 && static_cast<unsigned char>(magic[0]) == 0x1f &&
+                    static_cast<unsigned char>(magic[1]) == 0x8b;
+  in.clear();
+  in.seekg(0);
+  if (gzip) return parse_carmen(gunzip(in, path), path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw ParseError(path, 0, "read error");
+  return parse_carmen(text, path);
+}
+
+void write_carmen(const std::string& path, const CarmenLog& log) {
+  std::string out = "# FLASER and ODOM (m, rad, s; written by semmap)\n";
+  std::size_t o = 0, s = 0;
+  while (o < log.odometry.size() || s < log.front_scans.size()) {
+    const bool odom_next = s == log.front_scans.size() ||
+                           (o < log.odometry.size() && log.odometry[o].stamp_s <= log.front_scans[s].stamp_s);
+    if (odom_next) {
+      append_odom(out, log.odometry[o++]);
+    } else {
+      append_scan(out, log.front_scans[s++]);
+    }
+  }
+  std::ofstream file(path, std::ios::binary);
+  if (!file) throw std::runtime_error(path + ": cannot open for writing");
+  file << out;
+  if (!file) throw std::runtime_error(path + ": write failed");
+}
+
+}  // namespace semmap
