@@ -12,3 +12,9 @@ target_link_libraries(io_bench PRIVATE semmap::core ${PCL_LIBRARIES})
 target_include_directories(io_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(io_bench PRIVATE ${PCL_DEFINITIONS})
 semmap_target_defaults(io_bench)
+
+# Ray casting of one lidar scan in a coop-like warehouse.
+add_executable(raycast_bench raycast_bench.cpp)
+target_link_libraries(raycast_bench PRIVATE semmap::sim)
+target_compile_definitions(raycast_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+semmap_target_defaults(raycast_bench)

@@ -2,7 +2,7 @@
 add_library(semmap_launcher_lib STATIC
   src/launch_config.cpp src/child_process.cpp src/launcher.cpp src/builtin_components.cpp)
 target_include_directories(semmap_launcher_lib PUBLIC src)
-target_link_libraries(semmap_launcher_lib PUBLIC semmap::runtime semmap_player_node semmap_recorder_node)
+target_link_libraries(semmap_launcher_lib PUBLIC semmap::runtime semmap_player_node semmap_recorder_node semmap_sim_node)
 semmap_target_defaults(semmap_launcher_lib)
 
 add_executable(semmap-launch src/launch_main.cpp)
@@ -10,7 +10,7 @@ target_link_libraries(semmap-launch PRIVATE semmap_launcher_lib CLI11::CLI11)
 semmap_target_defaults(semmap-launch)
 
 add_executable(semmap src/semmap_main.cpp)
-target_link_libraries(semmap PRIVATE semmap::core CLI11::CLI11)
+target_link_libraries(semmap PRIVATE semmap::core semmap::sim CLI11::CLI11)
 semmap_target_defaults(semmap)
 
 semmap_add_test(launcher_tests SOURCES tests/launch_config_test.cpp LIBS semmap_launcher_lib)

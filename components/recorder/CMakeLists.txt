@@ -1,6 +1,6 @@
 # Recorder: writes topics to disk. Library (options, logs) + node (DDS adapter).
 semmap_add_library(recorder
-  SOURCES src/recorder_options.cpp src/cloud_log.cpp
+  SOURCES src/recorder_options.cpp src/cloud_log.cpp src/text_log.cpp
   PUBLIC_LIBS semmap::core)
 
 semmap_add_node(recorder SOURCES node/recorder_node.cpp)

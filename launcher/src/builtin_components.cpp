@@ -2,6 +2,7 @@
 
 #include "player_node.hpp"
 #include "recorder_node.hpp"
+#include "sim_node.hpp"
 
 namespace semmap::launcher {
 
@@ -9,6 +10,7 @@ runtime::ComponentRegistry builtin_components() {
   runtime::ComponentRegistry registry;
   player::register_player_component(registry);
   recorder::register_recorder_component(registry);
+  sim::register_sim_component(registry);
   return registry;
 }
 

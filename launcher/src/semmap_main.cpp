@@ -10,6 +10,8 @@
 #include "semmap/core/ply.hpp"
 #include "semmap/core/synthetic_scans.hpp"
 #include "semmap/core/tum.hpp"
+#include "semmap/sim/outputs.hpp"
+#include "semmap/sim/world.hpp"
 
 namespace {
 
@@ -68,6 +70,40 @@ int info(const std::string& path) {
   return 2;
 }
 
+struct SimulateArgs {
+  std::string world;
+  std::string out_dir;
+  semmap::sim::SimulationOptions options;
+};
+
+int simulate(const SimulateArgs& args) {
+  if (auto error = args.options.Validate()) {
+    std::cerr << "semmap simulate: " << error->field << ": " << error->rule << "\n";
+    return 2;
+  }
+  const semmap::sim::BuiltWorld world = semmap::sim::build_world(semmap::sim::read_world(args.world));
+  std::size_t production = 0;
+  for (const auto& slot : world.pick_slots) production += slot.in_production;
+  std::cerr << "semmap simulate: world " << world.world.name << ": " << world.racks.size() << " racks, "
+            << world.pick_slots.size() << " pick-slots (" << production << " in production), " << world.boxes.size()
+            << " boxes\n";
+  semmap::sim::write_ground_truth(world, args.out_dir + "/ground_truth");
+  semmap::sim::Simulation simulation(world, args.options);
+  std::cerr << "semmap simulate: " << simulation.step_count() << " steps x " << args.options.robots << " robot(s) at "
+            << args.options.lidar.rate_hz << " Hz\n";
+  std::size_t last_percent = 0;
+  const auto summary = semmap::sim::write_simulation_run(simulation, args.out_dir, [&](std::size_t i, std::size_t n) {
+    const std::size_t percent = 100 * i / n;
+    if (percent >= last_percent + 10 || i == n) {
+      last_percent = percent;
+      std::cerr << "semmap simulate: " << percent << "% (" << i << " of " << n << " steps)\n";
+    }
+  });
+  std::cout << "wrote " << summary.scans << " scans (" << summary.points << " points), " << summary.detections
+            << " people detections and the ground truth to " << args.out_dir << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -86,6 +122,20 @@ int main(int argc, char** argv) {
   std::string info_path;
   info_cmd->add_option("file", info_path, "the file")->required();
 
+  auto* sim_cmd = app.add_subcommand("simulate", "run the warehouse simulator: scans, poses, odometry, people, ground truth");
+  SimulateArgs sim_args;
+  sim_cmd->add_option("--world", sim_args.world, "world file, e.g. config/worlds/coop_like.yaml")->required();
+  sim_cmd->add_option("--out", sim_args.out_dir, "output directory")->required();
+  sim_cmd->add_option("--seed", sim_args.options.seed, "random seed (0: the world's)")->capture_default_str();
+  sim_cmd->add_option("--robots", sim_args.options.robots, "robots on the route")->capture_default_str();
+  sim_cmd->add_option("--duration", sim_args.options.duration_s, "seconds to simulate (0: the whole route)")->capture_default_str();
+  sim_cmd->add_option("--speed", sim_args.options.speed_mps, "robot speed, m/s")->capture_default_str();
+  sim_cmd->add_option("--rate", sim_args.options.lidar.rate_hz, "lidar scans per second")->capture_default_str();
+  sim_cmd->add_option("--azimuth-step", sim_args.options.lidar.azimuth_step_deg, "lidar azimuth step, degrees")
+      ->capture_default_str();
+  bool no_people = false;
+  sim_cmd->add_flag("--no-people", no_people, "no walkers");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -95,6 +145,13 @@ int main(int argc, char** argv) {
   try {
     if (*synth) return synth_scans(out_dir, synth_options);
     if (*info_cmd) return info(info_path);
+    if (*sim_cmd) {
+      sim_args.options.people = !no_people;
+      return simulate(sim_args);
+    }
+  } catch (const semmap::config::ConfigError& e) {
+    std::cerr << "semmap: " << e.what() << "\n";
+    return 2;
   } catch (const semmap::ParseError& e) {
     std::cerr << "semmap: " << e.what() << "\n";
     return 2;

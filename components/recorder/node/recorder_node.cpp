@@ -3,6 +3,8 @@
 #include "recorder_node.hpp"
 
 #include <semmap/msg/KeyframePubSubTypes.h>
+#include <semmap/msg/OdometryPubSubTypes.h>
+#include <semmap/msg/PeoplePubSubTypes.h>
 #include <semmap/msg/PointCloudPubSubTypes.h>
 #include <semmap/msg/StatusPubSubTypes.h>
 #include <semmap/msg/TrajectoryPubSubTypes.h>
@@ -15,6 +17,7 @@
 #include "semmap/core/tum.hpp"
 #include "semmap/recorder/cloud_log.hpp"
 #include "semmap/recorder/recorder_options.hpp"
+#include "semmap/recorder/text_log.hpp"
 #include "semmap/runtime/convert.hpp"
 #include "semmap/runtime/reader.hpp"
 
@@ -85,6 +88,31 @@ class RecorderNode : public runtime::Component {
               },
               filter, on_error));
           break;
+        case runtime::MessageKind::kOdometry:
+          odometry_readers_.push_back(std::make_unique<runtime::Reader<msg::OdometryPubSubType>>(
+              context.participant, known.spec,
+              [this, name](const msg::Odometry& m) {
+                const auto& p = m.pose().position();
+                const auto& q = m.pose().orientation();
+                text_log(m.robot_id(), name + ".tum", "# timestamp tx ty tz qx qy qz qw (frame " + m.header().frame_id() + ")")
+                    .append(tum_line(m.header().stamp_ns(), p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w()));
+                counters_.samples_in++;
+              },
+              filter, on_error));
+          break;
+        case runtime::MessageKind::kPeople:
+          people_readers_.push_back(std::make_unique<runtime::Reader<msg::PeopleDetectionsPubSubType>>(
+              context.participant, known.spec,
+              [this, name](const msg::PeopleDetections& m) {
+                TextLog& log = text_log(m.robot_id(), name + ".csv", "stamp_ns,x,y,confidence");
+                for (const msg::PersonDetection& d : m.detections()) {
+                  log.append(std::to_string(m.header().stamp_ns()) + "," + std::to_string(d.x()) + "," +
+                             std::to_string(d.y()) + "," + std::to_string(d.confidence()));
+                }
+                counters_.samples_in++;
+              },
+              filter, on_error));
+          break;
         case runtime::MessageKind::kStatus:
           status_readers_.push_back(std::make_unique<runtime::Reader<msg::StatusPubSubType>>(
               context.participant, known.spec,
@@ -113,6 +141,8 @@ class RecorderNode : public runtime::Component {
     trajectory_readers_.clear();
     keyframe_readers_.clear();
     status_readers_.clear();
+    odometry_readers_.clear();
+    people_readers_.clear();
     std::lock_guard<std::mutex> lock(mutex_);
     for (auto& [key, log] : cloud_logs_) log->flush();
     if (status_csv_.is_open()) status_csv_.flush();
@@ -145,8 +175,20 @@ class RecorderNode : public runtime::Component {
     return *it->second;
   }
 
+  TextLog& text_log(const std::string& robot_id, const std::string& file, const std::string& header) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::string key = robot_id + "/" + file;
+    auto it = text_logs_.find(key);
+    if (it == text_logs_.end()) {
+      auto log = std::make_unique<TextLog>(options_.out_dir + "/" + key, header);
+      it = text_logs_.emplace(key, std::move(log)).first;
+    }
+    return *it->second;
+  }
+
   RecorderOptions options_;
   std::mutex mutex_;
+  std::map<std::string, std::unique_ptr<TextLog>> text_logs_;
   std::map<std::string, std::unique_ptr<CloudLog>> cloud_logs_;
   std::map<std::string, Trajectory> keyframe_poses_;
   std::ofstream status_csv_;
@@ -154,6 +196,8 @@ class RecorderNode : public runtime::Component {
   std::vector<std::unique_ptr<runtime::Reader<msg::TrajectoryPubSubType>>> trajectory_readers_;
   std::vector<std::unique_ptr<runtime::Reader<msg::KeyframePubSubType>>> keyframe_readers_;
   std::vector<std::unique_ptr<runtime::Reader<msg::StatusPubSubType>>> status_readers_;
+  std::vector<std::unique_ptr<runtime::Reader<msg::OdometryPubSubType>>> odometry_readers_;
+  std::vector<std::unique_ptr<runtime::Reader<msg::PeopleDetectionsPubSubType>>> people_readers_;
 };
 
 }  // namespace

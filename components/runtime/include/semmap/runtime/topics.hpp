@@ -20,12 +20,16 @@ inline const TopicSpec kScans{"semmap/scans", "stream"};
 inline const TopicSpec kGroundTruth{"semmap/ground_truth", "map"};
 // Keyframes of the lidar odometry (semmap::msg::Keyframe).
 inline const TopicSpec kKeyframes{"semmap/keyframes", "lossless"};
+// Odometry at scan rate (semmap::msg::Odometry): wheel odometry from a robot or the simulator.
+inline const TopicSpec kWheelOdometry{"semmap/wheel_odometry", "stream"};
+// People detected by a robot's detector (semmap::msg::PeopleDetections).
+inline const TopicSpec kPeople{"semmap/people", "stream"};
 // Component heartbeats (semmap::msg::Status), keyed by robot and component.
 inline const TopicSpec kStatus{"semmap/status", "map"};
 }  // namespace topics
 
 // The IDL type a topic carries.
-enum class MessageKind { kPointCloud, kTrajectory, kKeyframe, kStatus };
+enum class MessageKind { kPointCloud, kTrajectory, kKeyframe, kStatus, kOdometry, kPeople };
 
 struct KnownTopic {
   TopicSpec spec;
@@ -37,7 +41,9 @@ inline std::vector<KnownTopic> known_topics() {
   return {{topics::kScans, MessageKind::kPointCloud},
           {topics::kGroundTruth, MessageKind::kTrajectory},
           {topics::kKeyframes, MessageKind::kKeyframe},
-          {topics::kStatus, MessageKind::kStatus}};
+          {topics::kStatus, MessageKind::kStatus},
+          {topics::kWheelOdometry, MessageKind::kOdometry},
+          {topics::kPeople, MessageKind::kPeople}};
 }
 
 inline std::optional<KnownTopic> find_known_topic(const std::string& name) {

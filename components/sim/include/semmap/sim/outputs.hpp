@@ -1,0 +1,42 @@
+#pragma once
+// What `semmap simulate` writes: the ground truth of a world and the recorded run.
+// Layout and formats: docs/formats.md, section "Simulator output".
+
+#include <functional>
+#include <string>
+
+#include "semmap/core/occupancy_grid.hpp"
+#include "semmap/sim/ground_truth.hpp"
+#include "semmap/sim/simulation.hpp"
+
+namespace semmap::sim {
+
+// The true 2D map: free inside the halls, occupied where a static box reaches into the height
+// band (h_min_m, h_max_m), unknown outside every hall.
+OccupancyGrid true_occupancy(const BuiltWorld& world, double resolution_m = 0.05, double h_min_m = 0.1,
+                             double h_max_m = 2.0);
+
+// pick_slots.json in the format detection also writes (so one evaluator compares both).
+std::string pick_slots_json(const std::vector<PickSlot>& slots);
+
+// ground_truth/: pick_slots.json, racks.json, poles.csv, map.yaml + map.pgm, world.png.
+void write_ground_truth(const BuiltWorld& world, const std::string& directory);
+
+// A picture of the world from above: walls and clutter, racks, pick-slots (green: production,
+// orange: not in production), poles, and the route.
+void write_world_png(const BuiltWorld& world, const std::string& path, double pixels_per_m = 10.0);
+
+struct SimulationRunSummary {
+  std::size_t steps = 0;
+  std::size_t scans = 0;
+  std::size_t points = 0;
+  std::size_t detections = 0;
+};
+
+// Runs the simulation and writes every robot's scans (PCD, sensor frame), poses and odometry
+// (TUM), place labels, people tracks and detections under `directory`. `progress` is called
+// after every step with (step, steps).
+SimulationRunSummary write_simulation_run(Simulation& simulation, const std::string& directory,
+                                          const std::function<void(std::size_t, std::size_t)>& progress);
+
+}  // namespace semmap::sim

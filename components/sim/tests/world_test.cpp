@@ -1,0 +1,92 @@
+#include <cmath>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "semmap/core/config.hpp"
+#include "semmap/sim/ground_truth.hpp"
+#include "semmap/sim/places.hpp"
+#include "semmap/sim/world.hpp"
+
+namespace semmap::sim {
+namespace {
+
+std::string world_path(const std::string& name) { return std::string(SEMMAP_SOURCE_DIR) + "/config/worlds/" + name; }
+
+std::map<std::string, int> slots_by_production(const BuiltWorld& built) {
+  std::map<std::string, int> counts;
+  for (const PickSlot& s : built.pick_slots) counts[s.in_production ? "production" : "unused"]++;
+  return counts;
+}
+
+TEST(Worlds, OrklaLikeHas105ProductionAnd10UnusedSlots) {
+  const BuiltWorld built = build_world(read_world(world_path("orkla_like.yaml")));
+  const auto counts = slots_by_production(built);
+  EXPECT_EQ(counts.at("production"), 105);
+  EXPECT_EQ(counts.at("unused"), 10);
+  EXPECT_EQ(built.racks.size(), 6u);
+}
+
+TEST(Worlds, SlotsFollowTheBayRule) {
+  // One double rack of 2 bays, 3 m poles of 0.1 m: floor(2.9 / 0.8) = 3 slots per bay and side.
+  const World world = read_world(config::Node::from_string(
+      "name: t\nhalls: [{name: h, min_m: [0, 0], max_m: [20, 20]}]\n"
+      "racks: [{name: R, origin_m: [2, 10], bays: 2, kind: double}]\nroute_m: [1, 1, 2, 2]\n", "t.yaml"));
+  const BuiltWorld built = build_world(world);
+  ASSERT_EQ(built.pick_slots.size(), 12u);
+  const RackLane& rack = world.racks[0];
+  const double face = rack.depth_m() / 2;  // 1.35 m from the centreline
+  for (const PickSlot& slot : built.pick_slots) {
+    const double v = slot.center_m.y() - 10.0;
+    // Centred half a pallet depth in from the aisle face.
+    EXPECT_NEAR(std::abs(v), face - 0.6, 1e-9) << slot.id;
+    EXPECT_EQ(slot.side, v > 0 ? "left" : "right");
+    EXPECT_DOUBLE_EQ(slot.yaw_rad, 0.0);
+  }
+  // Evenly spaced in the bay: free span 0.05..2.95 m from the first pole, three slots of 0.9667 m.
+  std::vector<double> first_bay_left;
+  for (const PickSlot& slot : built.pick_slots) {
+    if (slot.bay == 0 && slot.side == "left") first_bay_left.push_back(slot.center_m.x() - 2.0);
+  }
+  ASSERT_EQ(first_bay_left.size(), 3u);
+  EXPECT_NEAR(first_bay_left[0], 0.05 + 2.9 / 6, 1e-9);
+  EXPECT_NEAR(first_bay_left[1], 1.5, 1e-9);
+  EXPECT_NEAR(first_bay_left[2], 2.95 - 2.9 / 6, 1e-9);
+  // Poles: 3 per face line and 2 lines per side (face and back), 2 sides.
+  EXPECT_EQ(built.poles_m.size(), 12u);
+}
+
+TEST(Worlds, BadWorldFilesNameTheKey) {
+  auto error = [](const std::string& yaml) {
+    try {
+      read_world(config::Node::from_string(yaml, "w.yaml"));
+    } catch (const config::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string hall = "name: t\nhalls: [{name: h, min_m: [0, 0], max_m: [20, 20]}]\nroute_m: [1, 1, 2, 2]\n";
+  EXPECT_EQ(error(hall + "racks: [{name: R, origin_m: [2, 10], bays: 2, pole_spacing_m: 0.8}]\n"),
+            "w.yaml:4: racks[0].pole_spacing_m: a bay must fit one pallet: pole_spacing_m - pole_width_m >= 0.800000 m");
+  EXPECT_EQ(error(hall + "structures: [{kind: tree, center_m: [1, 1], size_m: [1, 1, 1]}]\n"),
+            "w.yaml:4: structures[0].kind: unknown structure kind 'tree' (pole_like, clutter, wall, floor_pallet, "
+            "truck, conveyor, wrapper)");
+  EXPECT_EQ(error("name: t\nhalls: [{name: h, min_m: [0, 0], max_m: [20, 20]}]\nroute_m: [1, 1]\n"),
+            "w.yaml:3: route_m: expected a flat list [x0, y0, x1, y1, ...] of at least 2 points");
+}
+
+TEST(Places, AisleBorderAndOutside) {
+  const World world = read_world(config::Node::from_string(
+      "name: t\nhalls: [{name: h, min_m: [0, 0], max_m: [40, 40]}]\n"
+      "regions: [{name: west, min_m: [0, 0], max_m: [20, 40]}]\n"
+      "racks: [{name: R, origin_m: [5, 10], bays: 4, kind: double}]\nroute_m: [1, 1, 2, 2]\n", "t.yaml"));
+  const BuiltWorld built = build_world(world);
+  EXPECT_EQ(place_label(built, {10, 12.5}).aisle, "in_aisle");   // 1.15 m beside the left face
+  EXPECT_EQ(place_label(built, {10, 12.5}).region, "west");
+  EXPECT_EQ(place_label(built, {18.5, 11}).aisle, "border");     // 1.5 m past the rack's end
+  EXPECT_EQ(place_label(built, {30, 30}).aisle, "out_of_aisle");
+  EXPECT_EQ(place_label(built, {30, 30}).region, "");
+}
+
+}  // namespace
+}  // namespace semmap::sim
