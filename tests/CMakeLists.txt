@@ -5,7 +5,7 @@ semmap_target_defaults(semmap_test_harness)
 
 semmap_add_test(system_tests
   SOURCES system_test.cpp bad_input_test.cpp local_only_test.cpp
-  LIBS semmap_test_harness semmap::core
+  LIBS semmap_test_harness semmap::core semmap::sim
   LABELS system
   TIMEOUT 180)
 # The tests start the launcher binary; make sure it is built first.

@@ -12,6 +12,7 @@
 #include "semmap/core/pcd.hpp"
 #include "semmap/core/synthetic_scans.hpp"
 #include "semmap/core/tum.hpp"
+#include "semmap/sim/simulation.hpp"
 
 namespace semmap::testing {
 namespace {
@@ -260,6 +261,61 @@ TEST(System, AProcessThatKeepsDyingFailsForGoodAfterItsRestarts) {
   EXPECT_NE(log.find("exited with code 1; restarting in 0.2 s (restart 2 of at most 2)"), std::string::npos) << log;
   EXPECT_NE(log.find("exited with code 1; restarted 2 time(s) already: failed for good"), std::string::npos) << log;
   EXPECT_NE(log.find("summary: robot1/player FAILED for good, 2 restart(s)"), std::string::npos) << log;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace semmap::testing
+
+namespace semmap::testing {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+TEST(System, SimulatorPublishesScansOdometryAndPeopleThatTheRecorderWrites) {
+  const std::string dir = make_temp_dir("sim");
+  const std::string world = std::string(SEMMAP_SOURCE_DIR) + "/config/worlds/two_halls.yaml";
+  write_file(dir + "/launch.yaml",
+             "launch: {run_until_done: [robot1/sim], linger_s: 0.5}\n"
+             "robots:\n"
+             "  - id: robot1\n"
+             "    components:\n"
+             "      - type: sim\n"
+             "        process: own\n"
+             "        params:\n"
+             "          world: " + world + "\n"
+             "          real_time_factor: 0\n"
+             "          qos: lossless\n"
+             "          wait_for_readers: 1\n"
+             "          simulation: {duration_s: 1.5, lidar: {azimuth_step_deg: 1.0}}\n"
+             "      - type: recorder\n"
+             "        params:\n"
+             "          out_dir: " + dir + "/out\n"
+             "          topics: [{topic: semmap/scans, qos: lossless, write_clouds: false}, {topic: semmap/wheel_odometry},\n"
+             "                   {topic: semmap/people}, {topic: semmap/ground_truth}]\n");
+  LaunchedProcess launcher({launcher_path(), dir + "/launch.yaml"}, unique_domain_id(), dir + "/launch.log");
+  ASSERT_EQ(launcher.wait(90s), 0) << launcher.log();
+
+  // The same simulation in this process: every recorded scan must be the one it computes.
+  const sim::BuiltWorld built = sim::build_world(sim::read_world(world));
+  sim::SimulationOptions options;
+  options.duration_s = 1.5;
+  options.lidar.azimuth_step_deg = 1.0;
+  sim::Simulation simulation(built, options);
+  const std::vector<IndexRow> rows = index_rows(dir + "/out/robot1/scans/index.csv");
+  ASSERT_EQ(rows.size(), simulation.step_count());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const sim::RobotFrame frame = simulation.step(i).front();
+    EXPECT_EQ(rows[i].seq, i);
+    EXPECT_EQ(rows[i].stamp_ns, frame.stamp_ns);
+    EXPECT_EQ(rows[i].crc, crc_of(frame.scan)) << "scan " << i;
+  }
+  const Trajectory odometry = read_tum(dir + "/out/robot1/wheel_odometry.tum");
+  EXPECT_EQ(odometry.size(), simulation.step_count());
+  const Trajectory truth = read_tum(dir + "/out/robot1/ground_truth.tum");
+  EXPECT_EQ(truth.size(), simulation.step_count());
+  EXPECT_EQ(csv_rows(dir + "/out/robot1/people.csv").empty(), false) << "two_halls has walkers near the start";
   fs::remove_all(dir);
 }
 
