@@ -41,7 +41,7 @@ structures:
   - {kind: floor_pallet, center_m: [66, 12], size_m: [1.2, 0.8, 1.5]}
   - {kind: floor_pallet, center_m: [66, 13.5], size_m: [1.2, 0.8, 1.5]}
   - {kind: floor_pallet, center_m: [66, 26], size_m: [1.2, 0.8, 1.0]}
-  - {kind: truck, center_m: [52, 20], size_m: [2.5, 1.0, 1.2]}        # a parked order picker
+  - {kind: truck, center_m: [52, 24], size_m: [2.5, 1.0, 1.2]}        # a parked order picker
 regions:
   - {name: racks, min_m: [0, 0], max_m: [60, 40.5]}
   - {name: goods_in, min_m: [60, 0], max_m: [70, 40.5]}
