@@ -8,19 +8,16 @@
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
-#include <mutex>
-#include <thread>
 
 #include "semmap/core/format.hpp"
 #include "semmap/player/scan_source.hpp"
 #include "semmap/runtime/convert.hpp"
+#include "semmap/runtime/worker.hpp"
 #include "semmap/runtime/writer.hpp"
 
 namespace semmap::player {
 namespace {
 
-using namespace std::chrono_literals;
 
 class PlayerNode : public runtime::Component {
  public:
@@ -39,16 +36,11 @@ class PlayerNode : public runtime::Component {
     }
     context.logger.info("playing " + std::to_string(source_->size()) + " scans at " + format_number(options_.rate_hz) +
                         " Hz, " + (options_.loops == 0 ? std::string("looping") : std::to_string(options_.loops) + " pass(es)"));
-    thread_ = std::thread([this] { play(); });
+    worker_.start([this] { play(); });
   }
 
   void stop() override {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stopping_ = true;
-    }
-    wake_.notify_all();
-    if (thread_.joinable()) thread_.join();
+    worker_.stop();
     scan_writer_.reset();
     truth_writer_.reset();
   }
@@ -60,24 +52,15 @@ class PlayerNode : public runtime::Component {
   }
 
  private:
-  // Sleeps until `deadline` or until stopped; returns false when stopped.
-  bool sleep_until(std::chrono::steady_clock::time_point deadline) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    return !wake_.wait_until(lock, deadline, [this] { return stopping_; });
-  }
-
   bool wait_for_readers() {
-    if (options_.wait_for_readers == 0) return true;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.wait_timeout_s);
-    while (scan_writer_->matched_readers() < options_.wait_for_readers) {
-      if (std::chrono::steady_clock::now() > deadline) {
-        report_failure("no " + std::to_string(options_.wait_for_readers) + " reader(s) of semmap/scans within " +
-                       format_number(options_.wait_timeout_s) + " s");
-        return false;
-      }
-      if (!sleep_until(std::chrono::steady_clock::now() + 20ms)) return false;
+    const auto outcome = worker_.wait_until_ready(
+        [this] { return scan_writer_->matched_readers() >= options_.wait_for_readers; },
+        std::chrono::duration<double>(options_.wait_timeout_s));
+    if (outcome == runtime::Worker::Wait::kTimedOut) {
+      report_failure("no " + std::to_string(options_.wait_for_readers) + " reader(s) of semmap/scans within " +
+                     format_number(options_.wait_timeout_s) + " s");
     }
-    return true;
+    return outcome == runtime::Worker::Wait::kReady;
   }
 
   void play() {
@@ -91,7 +74,7 @@ class PlayerNode : public runtime::Component {
     msg::PointCloud message;
     for (int pass = 0; options_.loops == 0 || pass < options_.loops; ++pass) {
       for (std::size_t i = 0; i < source_->size(); ++i, ++seq) {
-        if (!sleep_until(next)) return;
+        if (!worker_.sleep_until(next)) return;
         next += period;
         PointCloud scan;
         try {
@@ -127,10 +110,7 @@ class PlayerNode : public runtime::Component {
   std::unique_ptr<ScanSource> source_;
   std::unique_ptr<runtime::Writer<msg::PointCloudPubSubType>> scan_writer_;
   std::unique_ptr<runtime::Writer<msg::TrajectoryPubSubType>> truth_writer_;
-  std::thread thread_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  bool stopping_ = false;
+  runtime::Worker worker_;
   std::atomic<bool> done_{false};
   std::atomic<std::uint64_t> published_{0};
   std::atomic<std::uint64_t> skipped_{0};

@@ -10,18 +10,15 @@
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
-#include <thread>
 
 #include "semmap/core/format.hpp"
 #include "semmap/runtime/convert.hpp"
+#include "semmap/runtime/worker.hpp"
 #include "semmap/runtime/writer.hpp"
 #include "semmap/sim/simulation_config.hpp"
 
 namespace semmap::sim {
 namespace {
-
-using namespace std::chrono_literals;
 
 class SimNode : public runtime::Component {
  public:
@@ -57,16 +54,11 @@ class SimNode : public runtime::Component {
                         std::to_string(simulation_->step_count()) + " scans at " +
                         format_number(options_.lidar.rate_hz) + " Hz, real-time factor " +
                         format_number(real_time_factor_) + ", " + std::to_string(built_.boxes.size()) + " boxes");
-    thread_ = std::thread([this] { run(); });
+    worker_.start([this] { run(); });
   }
 
   void stop() override {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stopping_ = true;
-    }
-    wake_.notify_all();
-    if (thread_.joinable()) thread_.join();
+    worker_.stop();
     scan_writer_.reset();
     odometry_writer_.reset();
     people_writer_.reset();
@@ -80,20 +72,13 @@ class SimNode : public runtime::Component {
   }
 
  private:
-  bool sleep_until(std::chrono::steady_clock::time_point deadline) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    return !wake_.wait_until(lock, deadline, [this] { return stopping_; });
-  }
-
   void run() {
-    const auto deadline = std::chrono::steady_clock::now() + 30s;
-    while (scan_writer_->matched_readers() < wait_for_readers_) {
-      if (std::chrono::steady_clock::now() > deadline) {
-        report_failure("no " + std::to_string(wait_for_readers_) + " reader(s) of semmap/scans within 30 s");
-        return;
-      }
-      if (!sleep_until(std::chrono::steady_clock::now() + 20ms)) return;
+    const auto outcome = worker_.wait_until_ready(
+        [this] { return scan_writer_->matched_readers() >= wait_for_readers_; }, std::chrono::seconds(30));
+    if (outcome == runtime::Worker::Wait::kTimedOut) {
+      report_failure("no " + std::to_string(wait_for_readers_) + " reader(s) of semmap/scans within 30 s");
     }
+    if (outcome != runtime::Worker::Wait::kReady) return;
     const std::string& robot = context_->robot_id;
     const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
         std::chrono::duration<double>(real_time_factor_ > 0 ? simulation_->period_s() / real_time_factor_ : 0.0));
@@ -101,7 +86,7 @@ class SimNode : public runtime::Component {
     Trajectory truth;
     msg::PointCloud scan_msg;
     for (std::size_t i = 0; i < simulation_->step_count(); ++i) {
-      if (!sleep_until(next)) return;
+      if (!worker_.sleep_until(next)) return;
       next += period;
       const RobotFrame frame = std::move(simulation_->step(i).front());
       runtime::to_msg(frame.scan, robot, scan_msg);
@@ -152,10 +137,7 @@ class SimNode : public runtime::Component {
   std::unique_ptr<runtime::Writer<msg::OdometryPubSubType>> odometry_writer_;
   std::unique_ptr<runtime::Writer<msg::PeopleDetectionsPubSubType>> people_writer_;
   std::unique_ptr<runtime::Writer<msg::TrajectoryPubSubType>> truth_writer_;
-  std::thread thread_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  bool stopping_ = false;
+  runtime::Worker worker_;
   std::atomic<bool> done_{false};
   std::atomic<std::uint64_t> published_{0};
 };
