@@ -31,8 +31,8 @@ structures:
   - {kind: floor_pallet, center_m: [70, 25], size_m: [6, 3.6, 2.4]}
   - {kind: floor_pallet, center_m: [55, 15], size_m: [3.6, 4.8, 1.2]}
   - {kind: floor_pallet, center_m: [68, 15], size_m: [3.6, 4.8, 2.4]}
-  - {kind: pole_like, center_m: [60, 10], size_m: [0.4, 0.4, 6]}
-  - {kind: pole_like, center_m: [60, 20], size_m: [0.4, 0.4, 6]}
+  - {kind: pole_like, center_m: [62, 12.5], size_m: [0.4, 0.4, 6]}   # building columns, clear of the route
+  - {kind: pole_like, center_m: [62, 17.5], size_m: [0.4, 0.4, 6]}
 regions:
   - {name: hall_a, min_m: [0, 0], max_m: [40, 30]}
   - {name: hall_b, min_m: [40, 0], max_m: [80, 30]}

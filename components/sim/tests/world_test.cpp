@@ -27,6 +27,30 @@ TEST(Worlds, OrklaLikeHas105ProductionAnd10UnusedSlots) {
   EXPECT_EQ(built.racks.size(), 6u);
 }
 
+TEST(Worlds, ShippedWorldsHaveTheirSlotCountsAndClearRoutes) {
+  const std::map<std::string, int> expected_slots = {{"orkla_like.yaml", 115}, {"coop_like.yaml", 552}, {"two_halls.yaml", 240}};
+  for (const auto& [name, slots] : expected_slots) {
+    const BuiltWorld built = build_world(read_world(world_path(name)));
+    EXPECT_EQ(static_cast<int>(built.pick_slots.size()), slots) << name;
+    // The robot never drives within 0.3 m of anything it could hit (at sensor height or below).
+    const auto& route = built.world.route_m;
+    for (std::size_t i = 1; i < route.size(); ++i) {
+      for (double f = 0; f <= 1.0; f += 0.02) {
+        const Eigen::Vector2d p = route[i - 1] + (route[i] - route[i - 1]) * f;
+        for (const Box& box : built.boxes) {
+          if (box.center_m.z() - box.half_size_m.z() > 1.3) continue;  // above the robot
+          const Eigen::Vector2d d = p - box.center_m.head<2>();
+          const double u = std::cos(box.yaw_rad) * d.x() + std::sin(box.yaw_rad) * d.y();
+          const double v = -std::sin(box.yaw_rad) * d.x() + std::cos(box.yaw_rad) * d.y();
+          ASSERT_FALSE(std::abs(u) < box.half_size_m.x() + 0.3 && std::abs(v) < box.half_size_m.y() + 0.3)
+              << name << ": route point (" << p.x() << ", " << p.y() << ") within 0.3 m of a box at ("
+              << box.center_m.x() << ", " << box.center_m.y() << ")";
+        }
+      }
+    }
+  }
+}
+
 TEST(Worlds, SlotsFollowTheBayRule) {
   // One double rack of 2 bays, 3 m poles of 0.1 m: floor(2.9 / 0.8) = 3 slots per bay and side.
   const World world = read_world(config::Node::from_string(
