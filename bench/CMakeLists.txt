@@ -18,3 +18,9 @@ add_executable(raycast_bench raycast_bench.cpp)
 target_link_libraries(raycast_bench PRIVATE semmap::sim)
 target_compile_definitions(raycast_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 semmap_target_defaults(raycast_bench)
+
+# Pose-graph optimisation on the g2o benchmarks against their published optima.
+add_executable(pose_graph_bench pose_graph_bench.cpp)
+target_link_libraries(pose_graph_bench PRIVATE semmap::pose_graph)
+target_compile_definitions(pose_graph_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+semmap_target_defaults(pose_graph_bench)

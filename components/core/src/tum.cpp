@@ -20,7 +20,7 @@ bool parse_stamp_ns(const std::string& text, std::int64_t& stamp_ns) {
   std::int64_t seconds = 0, fraction_ns = 0;
   bool digits = false;
   for (; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i, digits = true) {
-    if (seconds > 9'000'000'000LL) return false;
+    if (seconds > 900'000'000LL) return false;  // keeps seconds * 1e9 within int64 (9e18)
     seconds = seconds * 10 + (text[i] - '0');
   }
   if (i < text.size() && text[i] == '.') {
