@@ -19,6 +19,14 @@ target_link_libraries(raycast_bench PRIVATE semmap::sim)
 target_compile_definitions(raycast_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 semmap_target_defaults(raycast_bench)
 
+# D2D-NDT registration beside PCL's NormalDistributionsTransform on the real scan pairs.
+find_package(PCL REQUIRED COMPONENTS common io registration filters)
+add_executable(registration_bench registration_bench.cpp)
+target_link_libraries(registration_bench PRIVATE semmap::registration ${PCL_LIBRARIES})
+target_include_directories(registration_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(registration_bench PRIVATE ${PCL_DEFINITIONS} SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+semmap_target_defaults(registration_bench)
+
 # Pose-graph optimisation on the g2o benchmarks against their published optima.
 add_executable(pose_graph_bench pose_graph_bench.cpp)
 target_link_libraries(pose_graph_bench PRIVATE semmap::pose_graph)
