@@ -88,22 +88,23 @@ Trajectory read_tum(const std::string& path) {
   return parse_tum(text.str(), path);
 }
 
+std::string tum_line(const PoseStamped& pose) {
+  const Eigen::Vector3d t = pose.T_frame_body.translation();
+  const Eigen::Quaterniond q(pose.T_frame_body.rotation());
+  // The stamp is printed from its integer nanoseconds so that it round-trips exactly.
+  const long long s = pose.stamp_ns / 1000000000LL;
+  const long long ns = pose.stamp_ns % 1000000000LL;
+  char line[256];
+  std::snprintf(line, sizeof(line), "%s%lld.%09lld %.9f %.9f %.9f %.9f %.9f %.9f %.9f", pose.stamp_ns < 0 ? "-" : "",
+                std::llabs(s), std::llabs(ns), t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+  return line;
+}
+
 void write_tum(const std::string& path, const Trajectory& trajectory) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot open for writing");
   out << "# timestamp tx ty tz qx qy qz qw (s, m, unit quaternion; written by semmap)\n";
-  char line[256];
-  for (const PoseStamped& pose : trajectory) {
-    const Eigen::Vector3d t = pose.T_frame_body.translation();
-    const Eigen::Quaterniond q(pose.T_frame_body.rotation());
-    // The stamp is printed from its integer nanoseconds so that it round-trips exactly.
-    const long long s = pose.stamp_ns / 1000000000LL;
-    const long long ns = pose.stamp_ns % 1000000000LL;
-    std::snprintf(line, sizeof(line), "%s%lld.%09lld %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n",
-                  pose.stamp_ns < 0 ? "-" : "", std::llabs(s), std::llabs(ns), t.x(), t.y(), t.z(), q.x(), q.y(),
-                  q.z(), q.w());
-    out << line;
-  }
+  for (const PoseStamped& pose : trajectory) out << tum_line(pose) << '\n';
   if (!out) throw std::runtime_error(path + ": write failed");
 }
 

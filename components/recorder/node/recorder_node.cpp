@@ -92,10 +92,8 @@ class RecorderNode : public runtime::Component {
           odometry_readers_.push_back(std::make_unique<runtime::Reader<msg::OdometryPubSubType>>(
               context.participant, known.spec,
               [this, name](const msg::Odometry& m) {
-                const auto& p = m.pose().position();
-                const auto& q = m.pose().orientation();
                 text_log(m.robot_id(), name + ".tum", "# timestamp tx ty tz qx qy qz qw (frame " + m.header().frame_id() + ")")
-                    .append(tum_line(m.header().stamp_ns(), p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w()));
+                    .append(tum_line({m.header().stamp_ns(), runtime::from_msg(m.pose())}));
                 counters_.samples_in++;
               },
               filter, on_error));

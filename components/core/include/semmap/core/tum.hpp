@@ -13,5 +13,8 @@ namespace semmap {
 Trajectory read_tum(const std::string& path);
 Trajectory parse_tum(const std::string& text, const std::string& name_for_errors);
 void write_tum(const std::string& path, const Trajectory& trajectory);
+// One TUM line without its newline, the stamp printed exactly from its nanoseconds (for writers
+// that append pose by pose).
+std::string tum_line(const PoseStamped& pose);
 
 }  // namespace semmap

@@ -17,7 +17,4 @@ class TextLog {
   std::ofstream out_;
 };
 
-// One TUM line ("timestamp tx ty tz qx qy qz qw") with the stamp printed exactly from its nanoseconds.
-std::string tum_line(long long stamp_ns, double tx, double ty, double tz, double qx, double qy, double qz, double qw);
-
 }  // namespace semmap::recorder
