@@ -9,8 +9,11 @@ add_executable(semmap-launch src/launch_main.cpp)
 target_link_libraries(semmap-launch PRIVATE semmap_launcher_lib CLI11::CLI11)
 semmap_target_defaults(semmap-launch)
 
-add_executable(semmap src/semmap_main.cpp)
-target_link_libraries(semmap PRIVATE semmap::core semmap::sim CLI11::CLI11)
+# One file per subcommand under src/tools/.
+add_executable(semmap src/semmap_main.cpp
+  src/tools/synth_scans.cpp src/tools/info.cpp src/tools/simulate.cpp)
+target_include_directories(semmap PRIVATE src)
+target_link_libraries(semmap PRIVATE semmap::core semmap::sim semmap::registration semmap::pose_graph CLI11::CLI11)
 semmap_target_defaults(semmap)
 
 semmap_add_test(launcher_tests SOURCES tests/launch_config_test.cpp LIBS semmap_launcher_lib)

@@ -1,0 +1,22 @@
+#pragma once
+// One offline subcommand of `semmap`: add_* registers its options on the app and returns the
+// subcommand with the function that runs it once parsed. Exit codes: 0 success, 1 failure while
+// running, 2 bad input (a usage error, or a file or option that is rejected).
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace semmap::tools {
+
+struct Tool {
+  CLI::App* command = nullptr;
+  std::function<int()> run;
+};
+
+Tool add_synth_scans(CLI::App& app);
+Tool add_info(CLI::App& app);
+Tool add_simulate(CLI::App& app);
+
+}  // namespace semmap::tools
