@@ -1,0 +1,86 @@
+#pragma once
+// Lidar odometry by scan-to-local-map D2D-NDT registration with a soft motion prior (seed §2).
+//
+// Each scan is range-cropped and voxel-filtered, then registered against an NDT map of the last
+// few keyframes (in the odometry frame), starting from a motion prediction: the constant-velocity
+// extrapolation of the last two poses, or the wheel-odometry increment when one is given. The same
+// prediction with its covariance is the soft prior (D2D-NDT-SC). When the sensor has moved more than
+// keyframe_translation_m or turned more than keyframe_rotation_rad since the last keyframe, the scan
+// becomes a keyframe and the local map is rebuilt. See docs/methods/mapping.md for the defaults.
+
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "semmap/core/keyframe.hpp"
+#include "semmap/core/options.hpp"
+#include "semmap/registration/d2d_registration.hpp"
+
+namespace semmap::odometry {
+
+struct LidarOdometryOptions {
+  RegistrationOptions registration;      // the scan-to-map registration (planar for 2D lasers)
+  double min_range_m = 0.5;              // m, closer returns are the robot itself
+  double max_range_m = 60.0;             // m
+  double voxel_m = 0.2;                  // m, leaf of the scan's voxel filter (0: off)
+  double keyframe_translation_m = 1.0;   // m, delta of the seed
+  double keyframe_rotation_rad = 0.2618; // rad (15 deg)
+  int local_map_keyframes = 8;           // keyframes in the local map (count)
+  bool use_prior = true;                 // add the motion prediction as a soft prior
+  // Standard deviation of the motion prediction per scan: the prior's covariance (m, rad).
+  double prior_sigma_translation_m = 0.1;
+  double prior_sigma_rotation_rad = 0.02;
+  // Floors on the keyframe edge's standard deviations, which keep an over-confident registration
+  // Hessian from dominating the pose graph (m, rad).
+  double edge_sigma_min_translation_m = 0.02;
+  double edge_sigma_min_rotation_rad = 0.002;
+
+  std::optional<OptionError> Validate() const;
+};
+
+// What one scan produced.
+struct OdometryStep {
+  std::int64_t stamp_ns = 0;
+  Eigen::Isometry3d T_odom_sensor = Eigen::Isometry3d::Identity();
+  Covariance6 covariance = Covariance6::Zero();  // of T_odom_sensor against the local map
+  bool registered = false;  // false for the first scan and when registration failed (prediction kept)
+  bool converged = false;
+  int iterations = 0;
+  double score = 0.0;
+  double time_ms = 0.0;     // filtering + registration (+ local map rebuild on a keyframe)
+  std::size_t points = 0;   // after cropping and filtering
+  std::string message;      // the registration's, or why the scan was skipped
+  std::optional<Keyframe> keyframe;  // set when this scan became a keyframe
+};
+
+class LidarOdometry {
+ public:
+  // Throws std::invalid_argument naming the field when options.Validate() fails.
+  explicit LidarOdometry(const LidarOdometryOptions& options);
+
+  // One scan in the sensor frame, in stamp order. wheel_T_odom_sensor: the wheel odometry's pose at
+  // this stamp (its own frame); when given, the increment since the previous scan predicts the motion.
+  OdometryStep process(const PointCloud& scan_sensor,
+                       const std::optional<Eigen::Isometry3d>& wheel_T_odom_sensor = std::nullopt);
+
+  const LidarOdometryOptions& options() const { return options_; }
+  std::size_t keyframe_count() const { return next_keyframe_id_; }
+
+ private:
+  void add_keyframe(const PointCloud& scan, std::int64_t stamp_ns, OdometryStep& step);
+  void rebuild_local_map();
+
+  LidarOdometryOptions options_;
+  std::vector<NdtGridOptions> grid_options_;
+  std::deque<PointCloud> local_keyframes_odom_;  // the local map's keyframes, odometry frame
+  std::vector<NdtGrid> map_grids_;               // one per resolution
+  std::optional<Eigen::Isometry3d> T_odom_last_;      // previous scan
+  std::optional<Eigen::Isometry3d> T_odom_before_;    // the one before (constant velocity)
+  std::optional<Eigen::Isometry3d> wheel_last_;       // wheel pose at the previous scan
+  Eigen::Isometry3d T_odom_keyframe_ = Eigen::Isometry3d::Identity();
+  std::uint64_t next_keyframe_id_ = 0;
+};
+
+}  // namespace semmap::odometry

@@ -1,0 +1,165 @@
+#include "semmap/odometry/lidar_odometry.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "semmap/core/cloud_filters.hpp"
+
+namespace semmap::odometry {
+namespace {
+
+double rotation_angle_rad(const Eigen::Isometry3d& T) { return Eigen::AngleAxisd(T.linear()).angle(); }
+
+Eigen::Isometry3d orthonormalised(const Eigen::Isometry3d& T) {
+  Eigen::Isometry3d out = T;
+  out.linear() = Eigen::Quaterniond(T.linear()).normalized().toRotationMatrix();
+  return out;
+}
+
+// The registration covariance made usable as a pose-graph edge: an additive floor on every axis
+// (planar registration leaves z, roll, pitch at zero) and a fallback for a singular Hessian.
+Covariance6 edge_covariance(const Covariance6& registration, const LidarOdometryOptions& o) {
+  Covariance6 c = registration;
+  if (!c.allFinite()) {
+    // No information from the registration: a weak edge, as uncertain as the motion prior.
+    c.setZero();
+    c.diagonal().head<3>().setConstant(o.prior_sigma_translation_m * o.prior_sigma_translation_m);
+    c.diagonal().tail<3>().setConstant(o.prior_sigma_rotation_rad * o.prior_sigma_rotation_rad);
+  }
+  c.diagonal().head<3>().array() += o.edge_sigma_min_translation_m * o.edge_sigma_min_translation_m;
+  c.diagonal().tail<3>().array() += o.edge_sigma_min_rotation_rad * o.edge_sigma_min_rotation_rad;
+  return 0.5 * (c + c.transpose());
+}
+
+}  // namespace
+
+std::optional<OptionError> LidarOdometryOptions::Validate() const {
+  if (auto e = registration.Validate()) {
+    e->field = "registration." + e->field;
+    return e;
+  }
+  if (auto e = require_non_negative("min_range_m", min_range_m)) return e;
+  if (!(max_range_m > min_range_m)) {
+    return OptionError{"max_range_m", "must be > min_range_m (got " + std::to_string(max_range_m) + ")"};
+  }
+  if (auto e = require_non_negative("voxel_m", voxel_m)) return e;
+  if (auto e = require_positive("keyframe_translation_m", keyframe_translation_m)) return e;
+  if (auto e = require_in_range("keyframe_rotation_rad", keyframe_rotation_rad, 1e-6, M_PI)) return e;
+  if (auto e = require_in_range("local_map_keyframes", local_map_keyframes, 1, 1000)) return e;
+  if (auto e = require_positive("prior_sigma_translation_m", prior_sigma_translation_m)) return e;
+  if (auto e = require_positive("prior_sigma_rotation_rad", prior_sigma_rotation_rad)) return e;
+  if (auto e = require_positive("edge_sigma_min_translation_m", edge_sigma_min_translation_m)) return e;
+  if (auto e = require_positive("edge_sigma_min_rotation_rad", edge_sigma_min_rotation_rad)) return e;
+  return std::nullopt;
+}
+
+LidarOdometry::LidarOdometry(const LidarOdometryOptions& options) : options_(options) {
+  if (auto e = options_.Validate()) throw std::invalid_argument("odometry: " + e->field + ": " + e->rule);
+  for (double r : options_.registration.resolutions_m) grid_options_.push_back(grid_options_for(options_.registration, r));
+}
+
+OdometryStep LidarOdometry::process(const PointCloud& scan_sensor,
+                                    const std::optional<Eigen::Isometry3d>& wheel_T_odom_sensor) {
+  const auto start = std::chrono::steady_clock::now();
+  OdometryStep step;
+  step.stamp_ns = scan_sensor.stamp_ns;
+  PointCloud scan = crop_range(scan_sensor, options_.min_range_m, options_.max_range_m);
+  scan = voxel_filter(scan, options_.voxel_m);
+  scan.frame_id = "sensor";
+  step.points = scan.size();
+
+  // Prediction: wheel increment when available, else constant velocity, else standing still.
+  Eigen::Isometry3d predicted = T_odom_last_.value_or(Eigen::Isometry3d::Identity());
+  if (T_odom_last_ && wheel_T_odom_sensor && wheel_last_) {
+    predicted = *T_odom_last_ * (wheel_last_->inverse() * *wheel_T_odom_sensor);
+  } else if (T_odom_last_ && T_odom_before_) {
+    predicted = *T_odom_last_ * (T_odom_before_->inverse() * *T_odom_last_);
+  }
+  predicted = orthonormalised(predicted);
+  if (wheel_T_odom_sensor) wheel_last_ = *wheel_T_odom_sensor;
+
+  if (!T_odom_last_) {  // the first scan defines the odometry frame
+    step.T_odom_sensor = Eigen::Isometry3d::Identity();
+    step.message = "first scan";
+    if (scan.empty()) {
+      step.message = "first scan has no points in range; waiting for one that does";
+      step.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      return step;
+    }
+    T_odom_last_ = step.T_odom_sensor;
+    add_keyframe(scan, scan_sensor.stamp_ns, step);
+    step.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return step;
+  }
+
+  step.T_odom_sensor = predicted;
+  RegistrationResult result;
+  if (scan.empty()) {
+    result.message = "no points in range";
+  } else {
+    std::vector<NdtGrid> scan_grids;
+    scan_grids.reserve(grid_options_.size());
+    for (const auto& go : grid_options_) scan_grids.emplace_back(scan, go);
+    std::optional<RegistrationPrior> prior;
+    if (options_.use_prior) {
+      RegistrationPrior p;
+      p.T_target_source = predicted;
+      p.covariance.setZero();
+      p.covariance.diagonal().head<3>().setConstant(options_.prior_sigma_translation_m * options_.prior_sigma_translation_m);
+      p.covariance.diagonal().tail<3>().setConstant(options_.prior_sigma_rotation_rad * options_.prior_sigma_rotation_rad);
+      prior = p;
+    }
+    result = register_d2d(scan_grids, map_grids_, predicted, options_.registration, prior);
+  }
+  step.converged = result.converged;
+  step.iterations = result.iterations;
+  step.score = result.score;
+  step.message = result.message;
+  const bool usable = result.pairs > 0 && result.T_target_source.matrix().allFinite();
+  if (usable) {
+    step.registered = true;
+    step.T_odom_sensor = orthonormalised(result.T_target_source);
+    step.covariance = result.covariance;
+  } else {
+    step.covariance.setZero();
+    step.covariance.diagonal().setConstant(std::numeric_limits<double>::infinity());
+  }
+  T_odom_before_ = T_odom_last_;
+  T_odom_last_ = step.T_odom_sensor;
+
+  const Eigen::Isometry3d T_keyframe_sensor = T_odom_keyframe_.inverse() * step.T_odom_sensor;
+  if (usable && (T_keyframe_sensor.translation().norm() > options_.keyframe_translation_m ||
+                 rotation_angle_rad(T_keyframe_sensor) > options_.keyframe_rotation_rad)) {
+    add_keyframe(scan, scan_sensor.stamp_ns, step);
+  }
+  step.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return step;
+}
+
+void LidarOdometry::add_keyframe(const PointCloud& scan, std::int64_t stamp_ns, OdometryStep& step) {
+  Keyframe keyframe;
+  keyframe.id = next_keyframe_id_++;
+  keyframe.stamp_ns = stamp_ns;
+  keyframe.T_odom_sensor = step.T_odom_sensor;
+  if (keyframe.id > 0) keyframe.covariance_from_previous = edge_covariance(step.covariance, options_);
+  keyframe.cloud = scan;
+  keyframe.cloud.stamp_ns = stamp_ns;
+  T_odom_keyframe_ = step.T_odom_sensor;
+  local_keyframes_odom_.push_back(transformed(scan, step.T_odom_sensor, "odom"));
+  while (local_keyframes_odom_.size() > static_cast<std::size_t>(options_.local_map_keyframes)) {
+    local_keyframes_odom_.pop_front();
+  }
+  rebuild_local_map();
+  step.keyframe = std::move(keyframe);
+}
+
+void LidarOdometry::rebuild_local_map() {
+  PointCloud map;
+  map.frame_id = "odom";
+  for (const auto& cloud : local_keyframes_odom_) append(map, cloud);
+  map_grids_.clear();
+  for (const auto& go : grid_options_) map_grids_.emplace_back(map, go);
+}
+
+}  // namespace semmap::odometry
