@@ -1,0 +1,75 @@
+#pragma once
+// Lidar odometry and the keyframe pose graph run back to back over recorded scans: what `semmap
+// map` does, and what the odometry and pose_graph components do over DDS.
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "semmap/core/g2o.hpp"
+#include "semmap/core/pose.hpp"
+#include "semmap/mapping/scan_sources.hpp"
+#include "semmap/odometry/lidar_odometry.hpp"
+#include "semmap/pose_graph/keyframe_graph.hpp"
+
+namespace semmap::mapping {
+
+struct MappingOptions {
+  odometry::LidarOdometryOptions odometry;
+  pose_graph::KeyframeGraphOptions graph;
+  double map_voxel_m = 0.1;  // m, the map cloud's voxel filter (0: every keyframe point)
+  std::optional<OptionError> Validate() const;
+};
+
+// Defaults for 2D laser scans (CARMEN): SE(2) registration and graph, cells of 3 points, no voxel
+// filter (a 180-beam scan is sparse already).
+MappingOptions planar_laser_defaults();
+
+struct MappingResult {
+  // T_map_sensor of every scan from the first one with points on: its keyframe's optimised pose
+  // times the odometry increment since that keyframe.
+  Trajectory scan_poses;
+  Trajectory odometry_poses;  // T_odom_sensor of every scan, lidar odometry only
+  Trajectory keyframe_poses;  // T_map_sensor of every keyframe, optimised
+  PoseGraph graph;
+  PointCloud map;             // map frame
+  std::vector<pose_graph::LoopClosureAttempt> loop_closure_attempts;
+  std::size_t scans = 0;                 // given to the mapper
+  std::size_t scans_not_registered = 0;  // prediction kept (no points, no overlap)
+  std::size_t loop_closures = 0;         // accepted
+  double odometry_ms_total = 0.0;
+  double graph_ms_total = 0.0;
+};
+
+class OfflineMapper {
+ public:
+  // Throws std::invalid_argument naming the field when options.Validate() fails.
+  explicit OfflineMapper(const MappingOptions& options);
+  void add(const ScanInput& input);
+  // Final poses, graph and map cloud.
+  MappingResult finish() const;
+
+ private:
+  struct ScanRecord {
+    std::int64_t stamp_ns = 0;
+    std::size_t keyframe = 0;                  // the latest keyframe when the scan was registered
+    Eigen::Isometry3d T_keyframe_sensor = Eigen::Isometry3d::Identity();
+    Eigen::Isometry3d T_odom_sensor = Eigen::Isometry3d::Identity();
+  };
+  MappingOptions options_;
+  odometry::LidarOdometry odometry_;
+  pose_graph::KeyframeGraph graph_;
+  std::vector<ScanRecord> scans_;
+  std::vector<pose_graph::LoopClosureAttempt> attempts_;
+  std::size_t scans_added_ = 0;
+  std::size_t not_registered_ = 0;
+  double odometry_ms_ = 0.0;
+  double graph_ms_ = 0.0;
+};
+
+// Runs every scan of the source; progress(i, n) after each.
+MappingResult run_mapping(const ScanSource& source, const MappingOptions& options,
+                          const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+}  // namespace semmap::mapping

@@ -1,0 +1,105 @@
+#include "semmap/mapping/offline_mapper.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+namespace semmap::mapping {
+
+std::optional<OptionError> MappingOptions::Validate() const {
+  if (auto e = odometry.Validate()) {
+    e->field = "odometry." + e->field;
+    return e;
+  }
+  if (auto e = graph.Validate()) {
+    e->field = "pose_graph." + e->field;
+    return e;
+  }
+  if (auto e = require_non_negative("map_voxel_m", map_voxel_m)) return e;
+  return std::nullopt;
+}
+
+MappingOptions planar_laser_defaults() {
+  MappingOptions o;
+  o.odometry.registration.planar = true;
+  o.odometry.registration.min_points_per_cell = 3;
+  o.odometry.voxel_m = 0.0;
+  o.odometry.min_range_m = 0.1;
+  o.odometry.keyframe_translation_m = 0.5;
+  o.odometry.local_map_keyframes = 10;
+  o.graph.planar = true;
+  o.graph.loop_closure.registration.planar = true;
+  o.graph.loop_closure.registration.min_points_per_cell = 3;
+  o.graph.loop_closure.overlap_voxel_m = 0.2;
+  o.graph.loop_closure.min_keyframe_separation = 30;
+  o.graph.loop_closure.search_radius_m = 3.0;
+  o.map_voxel_m = 0.05;
+  return o;
+}
+
+namespace {
+const MappingOptions& validated(const MappingOptions& options) {
+  if (auto e = options.Validate()) throw std::invalid_argument("mapping: " + e->field + ": " + e->rule);
+  return options;
+}
+}  // namespace
+
+OfflineMapper::OfflineMapper(const MappingOptions& options)
+    : options_(validated(options)), odometry_(options.odometry), graph_(options.graph) {}
+
+void OfflineMapper::add(const ScanInput& input) {
+  ++scans_added_;
+  const odometry::OdometryStep step = odometry_.process(input.scan, input.wheel_T_odom_sensor);
+  odometry_ms_ += step.time_ms;
+  if (odometry_.keyframe_count() == 0) {  // no keyframe yet: the scan had no points
+    ++not_registered_;
+    return;
+  }
+  if (!step.registered && !step.keyframe) ++not_registered_;
+  if (step.keyframe) {
+    const auto start = std::chrono::steady_clock::now();
+    pose_graph::KeyframeGraphUpdate update = graph_.add(*step.keyframe);
+    graph_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    for (auto& attempt : update.attempts) attempts_.push_back(std::move(attempt));
+  }
+  const auto& keyframe = graph_.nodes().back().keyframe;
+  ScanRecord record;
+  record.stamp_ns = input.scan.stamp_ns;
+  record.keyframe = graph_.nodes().size() - 1;
+  record.T_keyframe_sensor = keyframe.T_odom_sensor.inverse() * step.T_odom_sensor;
+  record.T_odom_sensor = step.T_odom_sensor;
+  scans_.push_back(record);
+}
+
+MappingResult OfflineMapper::finish() const {
+  MappingResult result;
+  const auto& nodes = graph_.nodes();
+  for (const ScanRecord& s : scans_) {
+    result.scan_poses.push_back({s.stamp_ns, nodes[s.keyframe].T_map_sensor * s.T_keyframe_sensor});
+    result.odometry_poses.push_back({s.stamp_ns, s.T_odom_sensor});
+  }
+  for (const auto& node : nodes) result.keyframe_poses.push_back({node.keyframe.stamp_ns, node.T_map_sensor});
+  if (!nodes.empty()) {
+    result.graph = graph_.to_pose_graph();
+    result.map = graph_.map_cloud(options_.map_voxel_m);
+  }
+  result.loop_closure_attempts = attempts_;
+  result.scans = scans_added_;
+  result.scans_not_registered = not_registered_;
+  result.loop_closures = graph_.loop_closures();
+  result.odometry_ms_total = odometry_ms_;
+  result.graph_ms_total = graph_ms_;
+  return result;
+}
+
+MappingResult run_mapping(const ScanSource& source, const MappingOptions& options,
+                          const std::function<void(std::size_t, std::size_t)>& progress) {
+  OfflineMapper mapper(options);
+  const std::size_t n = source.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    mapper.add(source.read(i));
+    if (progress) progress(i + 1, n);
+  }
+  return mapper.finish();
+}
+
+}  // namespace semmap::mapping

@@ -1,0 +1,177 @@
+#include "semmap/mapping/scan_sources.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "semmap/core/io_error.hpp"
+#include "semmap/core/kitti.hpp"
+#include "semmap/core/pcd.hpp"
+#include "semmap/core/ply.hpp"
+#include "semmap/core/tum.hpp"
+
+namespace semmap::mapping {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> files_with_extensions(const std::string& directory, const std::vector<std::string>& extensions) {
+  std::error_code ec;
+  if (!fs::is_directory(directory, ec)) throw ParseError(directory, 0, "not a directory");
+  std::vector<std::string> files;
+  for (const auto& entry : fs::directory_iterator(directory)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string ext = entry.path().extension().string();
+    if (std::find(extensions.begin(), extensions.end(), ext) != extensions.end()) files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
+
+class CloudFileSource : public ScanSource {
+ public:
+  CloudFileSource(std::vector<std::string> files, std::vector<std::int64_t> stamps_ns, Trajectory odometry,
+                  std::string description)
+      : files_(std::move(files)), stamps_ns_(std::move(stamps_ns)), odometry_(std::move(odometry)),
+        description_(std::move(description)) {}
+  std::size_t size() const override { return files_.size(); }
+  ScanInput read(std::size_t index) const override {
+    const std::string& path = files_.at(index);
+    const std::string ext = fs::path(path).extension().string();
+    ScanInput input;
+    input.scan = ext == ".pcd" ? read_pcd(path) : ext == ".ply" ? read_ply(path) : read_kitti_bin(path);
+    input.scan.frame_id = "sensor";
+    input.scan.sensor_origin = Eigen::Vector3d::Zero();
+    input.scan.stamp_ns = stamps_ns_.at(index);
+    input.scan.seq = index;
+    if (!odometry_.empty()) input.wheel_T_odom_sensor = odometry_.at(index).T_frame_body;
+    return input;
+  }
+  bool planar() const override { return false; }
+  std::string description() const override { return description_; }
+
+ private:
+  std::vector<std::string> files_;
+  std::vector<std::int64_t> stamps_ns_;
+  Trajectory odometry_;
+  std::string description_;
+};
+
+class CarmenSource : public ScanSource {
+ public:
+  CarmenSource(CarmenLog log, double max_range_m, std::string path)
+      : log_(std::move(log)), max_range_m_(max_range_m), path_(std::move(path)) {}
+  std::size_t size() const override { return log_.front_scans.size(); }
+  ScanInput read(std::size_t index) const override {
+    ScanInput input;
+    input.scan = carmen_scan_cloud(log_.front_scans.at(index), max_range_m_);
+    input.scan.seq = index;
+    return input;
+  }
+  bool planar() const override { return true; }
+  std::string description() const override {
+    return path_ + ": " + std::to_string(size()) + " FLASER scans (laser only; ODOM and poses not used)";
+  }
+
+ private:
+  CarmenLog log_;
+  double max_range_m_;
+  std::string path_;
+};
+
+}  // namespace
+
+std::unique_ptr<ScanSource> open_scan_directory(const std::string& directory, const std::string& odometry_tum,
+                                                double rate_hz) {
+  std::vector<std::string> files = files_with_extensions(directory, {".pcd", ".ply"});
+  if (files.empty()) throw ParseError(directory, 0, "no .pcd or .ply scans in the directory");
+  std::vector<std::int64_t> stamps(files.size());
+  Trajectory odometry;
+  if (!odometry_tum.empty()) {
+    odometry = read_tum(odometry_tum);
+    if (odometry.size() != files.size()) {
+      throw ParseError(odometry_tum, 0, std::to_string(odometry.size()) + " poses for " + std::to_string(files.size()) +
+                                            " scans in " + directory + " (need one per scan)");
+    }
+    for (std::size_t i = 0; i < files.size(); ++i) stamps[i] = odometry[i].stamp_ns;
+  } else {
+    if (!(rate_hz > 0)) throw std::invalid_argument("scan rate must be > 0 Hz");
+    for (std::size_t i = 0; i < files.size(); ++i) stamps[i] = seconds_to_ns(static_cast<double>(i) / rate_hz);
+  }
+  const std::string description = directory + ": " + std::to_string(files.size()) + " scans" +
+                                  (odometry.empty() ? "" : ", wheel odometry from " + odometry_tum);
+  return std::make_unique<CloudFileSource>(std::move(files), std::move(stamps), std::move(odometry), description);
+}
+
+PointCloud carmen_scan_cloud(const LaserScan2D& scan, double max_range_m) {
+  PointCloud cloud;
+  cloud.frame_id = "sensor";
+  cloud.stamp_ns = seconds_to_ns(scan.stamp_s);
+  cloud.points.reserve(scan.ranges_m.size());
+  for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    const double r = scan.ranges_m[i];
+    if (!(r > 0.0) || r >= max_range_m) continue;
+    const double a = scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
+    cloud.points.emplace_back(static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)), 0.0f);
+  }
+  return cloud;
+}
+
+Trajectory carmen_laser_poses(const CarmenLog& log) {
+  Trajectory poses;
+  poses.reserve(log.front_scans.size());
+  for (const auto& scan : log.front_scans) {
+    PoseStamped p;
+    p.stamp_ns = seconds_to_ns(scan.stamp_s);
+    p.T_frame_body.translation() = Eigen::Vector3d(scan.laser_pose.x(), scan.laser_pose.y(), 0.0);
+    p.T_frame_body.linear() = Eigen::AngleAxisd(scan.laser_pose.z(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    poses.push_back(p);
+  }
+  return poses;
+}
+
+std::unique_ptr<ScanSource> open_carmen(const std::string& path, double max_range_m) {
+  CarmenLog log = read_carmen(path);
+  if (log.front_scans.empty()) throw ParseError(path, 0, "no FLASER scans in the log");
+  return std::make_unique<CarmenSource>(std::move(log), max_range_m, path);
+}
+
+std::unique_ptr<ScanSource> open_kitti(const std::string& directory) {
+  const std::string velodyne = directory + "/velodyne";
+  std::error_code ec;
+  const std::string scan_dir = fs::is_directory(velodyne, ec) ? velodyne : directory;
+  std::vector<std::string> files = files_with_extensions(scan_dir, {".bin"});
+  if (files.empty()) throw ParseError(scan_dir, 0, "no KITTI .bin scans in the directory");
+  std::vector<std::int64_t> stamps(files.size());
+  const std::string times_path = directory + "/times.txt";
+  std::ifstream times(times_path);
+  if (times) {
+    std::string line;
+    std::size_t n = 0;
+    while (std::getline(times, line)) {
+      if (line.empty()) continue;
+      if (n >= files.size()) throw ParseError(times_path, n + 1, "more stamps than scans");
+      std::size_t used = 0;
+      double t = 0;
+      try {
+        t = std::stod(line, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || !std::isfinite(t)) throw ParseError(times_path, n + 1, "not a time in seconds: '" + line + "'");
+      stamps[n++] = seconds_to_ns(t);
+    }
+    if (n != files.size()) {
+      throw ParseError(times_path, 0, std::to_string(n) + " stamps for " + std::to_string(files.size()) + " scans");
+    }
+  } else {
+    for (std::size_t i = 0; i < files.size(); ++i) stamps[i] = seconds_to_ns(static_cast<double>(i) / 10.0);
+  }
+  const std::string description = scan_dir + ": " + std::to_string(files.size()) + " KITTI scans";
+  return std::make_unique<CloudFileSource>(std::move(files), std::move(stamps), Trajectory{}, description);
+}
+
+}  // namespace semmap::mapping

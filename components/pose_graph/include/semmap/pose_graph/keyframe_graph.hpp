@@ -1,0 +1,131 @@
+#pragma once
+// The incremental keyframe pose graph of the mapping (seed §2): keyframes are nodes, consecutive
+// keyframes are joined by odometry edges carrying the registration covariance, and loop closures
+// are searched for every new keyframe:
+//   candidates: older keyframes within search_radius_m of it (current estimates) that are at least
+//   min_keyframe_separation keyframes back along the graph, nearest first;
+//   each is registered coarse to fine with D2D-NDT from the current relative estimate and accepted
+//   when it converged, the clouds overlap by at least min_overlap and the correction it implies is
+//   below max_correction_m / max_correction_rad.
+// When a loop closure is accepted, the whole graph is re-optimised with Ceres from the current
+// estimates, with a Huber loss on loop closures so that one wrong loop cannot wreck the map; between
+// loop closures new keyframes are chained on the optimised poses.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "semmap/core/g2o.hpp"
+#include "semmap/core/keyframe.hpp"
+#include "semmap/core/options.hpp"
+#include "semmap/pose_graph/pose_graph_optimizer.hpp"
+#include "semmap/registration/d2d_registration.hpp"
+
+namespace semmap::pose_graph {
+
+struct LoopClosureOptions {
+  bool enabled = true;
+  // m, between the keyframes' current estimates: wider than a warehouse aisle (~5 m), so a
+  // neighbouring aisle seen over and through the racks is a candidate too.
+  double search_radius_m = 7.0;
+  int min_keyframe_separation = 20; // keyframes along the graph (~20 m at 1 m per keyframe)
+  int max_candidates = 2;           // registered per new keyframe, nearest first
+  RegistrationOptions registration = [] {
+    RegistrationOptions r;
+    r.resolutions_m = {4.0, 2.0, 1.0, 0.5};  // one level coarser than odometry: the guess is worse
+    return r;
+  }();
+  // Fraction of the new keyframe's voxels that land on the old one's: 0.3 accepts the neighbouring
+  // aisle (measured 0.36-0.43 there in the simulated Coop warehouse) and rejects mere proximity.
+  double min_overlap = 0.3;
+  double overlap_voxel_m = 0.5;     // m, voxel of that overlap test
+  double max_correction_m = 3.0;    // m, a larger jump is more likely a wrong match than drift
+  double max_correction_rad = 0.35; // rad (20 deg)
+  // Floors on the loop edge's standard deviations (m, rad), as for odometry edges.
+  double sigma_min_translation_m = 0.05;
+  double sigma_min_rotation_rad = 0.005;
+
+  std::optional<OptionError> Validate() const;
+};
+
+struct KeyframeGraphOptions {
+  LoopClosureOptions loop_closure;
+  OptimizerOptions optimizer = [] {
+    OptimizerOptions o;
+    o.init = OptimizerOptions::Init::kAsGiven;  // incremental: start from the current estimates
+    o.robust_loss = true;
+    o.huber_delta = 1.0;
+    o.refine_se_sync = false;  // the benchmark objective is not what a map needs; chi2 with Huber is
+    o.max_iterations = 50;
+    return o;
+  }();
+  bool planar = false;  // an SE(2) graph (2D lasers); otherwise SE(3)
+  std::optional<OptionError> Validate() const;
+};
+
+// One loop-closure attempt, kept whether or not it was accepted (outcomes as data).
+struct LoopClosureAttempt {
+  std::uint64_t old_keyframe = 0;
+  std::uint64_t new_keyframe = 0;
+  Eigen::Isometry3d T_old_new = Eigen::Isometry3d::Identity();  // the registration's result
+  bool accepted = false;
+  bool converged = false;
+  double overlap = 0.0;
+  double correction_m = 0.0;
+  double correction_rad = 0.0;
+  double time_ms = 0.0;
+  std::string reason;  // why it was rejected, or "accepted"
+};
+
+struct KeyframeGraphUpdate {
+  std::vector<LoopClosureAttempt> attempts;
+  bool optimized = false;
+  double optimize_ms = 0.0;
+  std::string optimizer_message;
+};
+
+class KeyframeGraph {
+ public:
+  struct Node {
+    Keyframe keyframe;
+    Eigen::Isometry3d T_map_sensor = Eigen::Isometry3d::Identity();  // current estimate
+  };
+  struct Edge {
+    std::size_t from = 0, to = 0;  // node indices
+    Eigen::Isometry3d T_from_to = Eigen::Isometry3d::Identity();
+    Covariance6 covariance = Covariance6::Identity();
+    bool loop_closure = false;
+  };
+
+  // Throws std::invalid_argument naming the field when options.Validate() fails.
+  explicit KeyframeGraph(const KeyframeGraphOptions& options);
+
+  // Keyframes must come in id order from 0 (the odometry's). Throws std::invalid_argument otherwise.
+  KeyframeGraphUpdate add(Keyframe keyframe);
+
+  const std::vector<Node>& nodes() const { return nodes_; }
+  const std::vector<Edge>& edges() const { return edges_; }
+  std::size_t loop_closures() const;
+  // T_map_odom of the latest keyframe: maps odometry poses into the corrected map.
+  Eigen::Isometry3d T_map_odom() const;
+  // The graph in g2o form (vertex i = node i, vertex 0 fixed); information from the covariances.
+  PoseGraph to_pose_graph() const;
+  // All keyframe clouds in the map frame at the current estimates, voxel-filtered (0: not filtered).
+  PointCloud map_cloud(double voxel_m) const;
+
+ private:
+  std::optional<LoopClosureAttempt> try_loop_closure(std::size_t old_index, std::size_t new_index);
+  bool optimize(KeyframeGraphUpdate& update);
+
+  KeyframeGraphOptions options_;
+  std::vector<Node> nodes_;
+  std::vector<Edge> edges_;
+};
+
+// Covariance (tangent, right perturbation) to the information matrix of a g2o edge of this kind:
+// SE2 over (x, y, theta); SE3 over (x, y, z, qx, qy, qz), where the quaternion's vector part is half
+// the rotation vector, so its block is 4x (2x across) the rotation-vector information.
+Eigen::MatrixXd information_from_covariance(PoseGraph::Kind kind, const Covariance6& covariance);
+
+}  // namespace semmap::pose_graph
