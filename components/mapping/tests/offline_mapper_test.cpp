@@ -62,10 +62,10 @@ TEST(OfflineMapper, MapsTheSimulatedWarehouseAndClosesLoopsBetweenAisles) {
   const double ate_with = absolute_trajectory_error(with.scan_poses, run.truth).translation_m.rmse;
   std::printf("ATE rmse without loop closure %.3f m, with %.3f m (%zu accepted, %zu rejected), %zu keyframes\n",
               ate_without, ate_with, with.loop_closures, rejected, with.keyframe_poses.size());
-  // ~80 m driven: a map good to a few decimetres (the rack spacing is metres) either way, and the
+  // ~75 m driven: a map good to decimetres (pallet slots are 0.8 m wide) either way, and the
   // loop closures must not make it worse beyond noise.
-  EXPECT_LT(ate_without, 0.5);
-  EXPECT_LT(ate_with, 0.5);
+  EXPECT_LT(ate_without, 0.2);  // measured 0.03 m
+  EXPECT_LT(ate_with, 0.2);
   EXPECT_LT(ate_with, ate_without + 0.02);
   // The g2o graph holds every keyframe and every edge, and the map cloud is in the map frame.
   EXPECT_EQ(with.graph.vertices.size(), with.keyframe_poses.size());

@@ -28,7 +28,7 @@ TEST(LidarOdometryOptions, ValidateNamesTheField) {
 }
 
 // 12 s of the simulated Coop-like warehouse (VLP-16-like lidar, 10 Hz, 1 m/s, people walking):
-// the lidar odometry must follow the true motion closely. The bound, 1.5% of the distance driven
+// the lidar odometry must follow the true motion closely (measured: 4 cm). The bound, 1% of the distance driven
 // plus 5 cm, is well inside what keyframe-based NDT odometry achieves on structured scenes.
 TEST(LidarOdometry, FollowsTheSimulatedWarehouseRoute) {
   const sim::BuiltWorld world = coop_world();
@@ -73,7 +73,7 @@ TEST(LidarOdometry, FollowsTheSimulatedWarehouseRoute) {
   }
   std::printf("path %.2f m, max position error %.3f m, %zu keyframes\n", path_m, max_error_m, keyframes);
   ASSERT_GT(path_m, 8.0);
-  EXPECT_LT(max_error_m, 0.015 * path_m + 0.05) << "path " << path_m << " m";
+  EXPECT_LT(max_error_m, 0.01 * path_m + 0.05) << "path " << path_m << " m";
   // Keyframes about every metre driven (plus the turns).
   EXPECT_GE(keyframes, static_cast<std::size_t>(path_m / 1.2));
 }

@@ -28,6 +28,7 @@ std::optional<OptionError> RegistrationOptions::Validate() const {
   if (auto e = require_in_range("outlier_ratio", outlier_ratio, 0.0, 0.99)) return e;
   if (auto e = require_non_negative("max_step_translation_m", max_step_translation_m)) return e;
   if (auto e = require_positive("max_step_rotation_rad", max_step_rotation_rad)) return e;
+  if (auto e = require_in_range("coarse_tolerance_factor", coarse_tolerance_factor, 1.0, 1e6)) return e;
   return std::nullopt;
 }
 
@@ -268,6 +269,8 @@ RegistrationResult register_d2d(const std::vector<NdtGrid>& source_grids, const 
     }
     any_level = true;
     bool level_converged = false;
+    // Coarse levels only have to land in the basin of the next one: looser tolerances there.
+    const double tol_scale = li + 1 < source_grids.size() ? options.coarse_tolerance_factor : 1.0;
     for (int it = 0; it < options.max_iterations; ++it) {
       ++result.iterations;
       Eigen::VectorXd g(n);
@@ -307,6 +310,10 @@ RegistrationResult register_d2d(const std::vector<NdtGrid>& source_grids, const 
           break;
         }
         alpha *= 0.5;
+        // A trial step below the tolerances cannot change the answer: stop halving.
+        if (alpha * scale * tn < tol_scale * options.translation_tolerance_m &&
+            alpha * scale * rn < tol_scale * options.rotation_tolerance_rad)
+          break;
       }
       if (!accepted) {
         level_converged = true;  // no descent along a descent direction: a minimum to numerical precision
@@ -316,8 +323,8 @@ RegistrationResult register_d2d(const std::vector<NdtGrid>& source_grids, const 
       T = T_new;
       ev = level.evaluate(T, true, prior_term);
       // Converged when the full Newton step (not the line-search fraction of it) is below tolerance.
-      if (step.head<3>().norm() < options.translation_tolerance_m &&
-          step.tail<3>().norm() < options.rotation_tolerance_rad) {
+      if (step.head<3>().norm() < tol_scale * options.translation_tolerance_m &&
+          step.tail<3>().norm() < tol_scale * options.rotation_tolerance_rad) {
         level_converged = true;
         message = "step below tolerances";
         break;

@@ -122,6 +122,21 @@ TEST(D2D, RecoversKnownTransformOnStructuredScene) {
   EXPECT_TRUE(r.covariance.allFinite());
 }
 
+TEST(D2D, LooseCoarseTolerancesKeepTheFinalAnswer) {
+  const Eigen::Isometry3d T_true = make_T(0.5, 0.0, 0.0, 5.0 * kPi / 180.0);
+  const PointCloud target = structured_scene(1);
+  const PointCloud source = transformed(structured_scene(2), T_true.inverse());
+  RegistrationOptions strict;
+  strict.coarse_tolerance_factor = 1.0;
+  const RegistrationResult a = register_d2d(source, target, Eigen::Isometry3d::Identity(), strict);
+  const RegistrationResult b = register_d2d(source, target, Eigen::Isometry3d::Identity(), RegistrationOptions{});
+  EXPECT_TRUE(a.converged) << a.message;
+  EXPECT_TRUE(b.converged) << b.message;
+  EXPECT_LE(b.iterations, a.iterations);
+  EXPECT_LT(translation_error(a.T_target_source, b.T_target_source), 1e-3);
+  EXPECT_LT(rotation_error_deg(a.T_target_source, b.T_target_source), 0.01);
+}
+
 TEST(D2D, PlanarModeOnLaserLikeScan) {
   // A 2D "laser" scan of a room with pillars, z = 0.
   std::mt19937 rng(3);
@@ -179,7 +194,10 @@ TEST(D2D, PriorFixesTheUnobservableDirectionOfACorridor) {
   // Without a prior: y is found, x stays about where it started (only the corridor ends inform it).
   const RegistrationResult free = register_d2d(source, target, Eigen::Isometry3d::Identity(), o);
   EXPECT_NEAR(free.T_target_source.translation().y(), 0.2, 0.01);
-  EXPECT_GT(free.covariance(0, 0), 10.0 * free.covariance(1, 1));  // x far less certain than y
+  // x less certain than y. D2D's Gaussian cells also penalise in-plane shifts, so the contrast
+  // shrinks as the eigenvalue clamp thickens the walls (variance ratio 17 at
+  // min_eigenvalue_ratio 0.01, 3.7 at the default 0.05).
+  EXPECT_GT(free.covariance(0, 0), 3.0 * free.covariance(1, 1));
   // With a prior that is confident in x only: x follows the prior, y still follows the data.
   RegistrationPrior prior;
   prior.T_target_source = make_T(0.8, 0.0, 0.0, 0.0);
@@ -244,6 +262,11 @@ TEST(D2D, OptionsValidateNameTheField) {
   o.neighbours = 9;
   EXPECT_EQ(o.Validate()->field, "neighbours");
   o = RegistrationOptions{};
+  o.coarse_tolerance_factor = 0.5;
+  EXPECT_EQ(o.Validate()->field, "coarse_tolerance_factor");
+  o.coarse_tolerance_factor = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(o.Validate()->field, "coarse_tolerance_factor");
+  o = RegistrationOptions{};
   o.translation_tolerance_m = 0.0;
   EXPECT_EQ(o.Validate()->field, "translation_tolerance_m");
   const RegistrationResult r = register_d2d(structured_scene(4), structured_scene(4), Eigen::Isometry3d::Identity(), o);
@@ -270,6 +293,15 @@ TEST(D2DRealData, VelodynePairMatchesSmallGicpReference) {
   EXPECT_TRUE(r.converged) << r.message;
   EXPECT_LE(translation_error(r.T_target_source, T_ref), 0.05);
   EXPECT_LE(rotation_error_deg(r.T_target_source, T_ref), 0.5);
+  // The same minimum from initial guesses 0.5 m / 5 deg away from the reference.
+  const Eigen::Isometry3d offsets[] = {make_T(0.5, 0.0, 0.0, 0.0), make_T(-0.3, 0.4, 0.0, 0.0),
+                                       make_T(0.0, 0.0, 0.0, 5.0 * kPi / 180.0), make_T(0.3, -0.3, 0.1, -5.0 * kPi / 180.0)};
+  for (const Eigen::Isometry3d& offset : offsets) {
+    const RegistrationResult o = register_d2d(source, target, T_ref * offset, RegistrationOptions{});
+    EXPECT_TRUE(o.converged) << o.message;
+    EXPECT_LE(translation_error(o.T_target_source, r.T_target_source), 0.002);
+    EXPECT_LE(rotation_error_deg(o.T_target_source, r.T_target_source), 0.02);
+  }
 }
 
 }  // namespace

@@ -21,7 +21,14 @@
 namespace semmap::odometry {
 
 struct LidarOdometryOptions {
-  RegistrationOptions registration;      // the scan-to-map registration (planar for 2D lasers)
+  // The scan-to-map registration (planar for 2D lasers). Eigenvalue floor 0.01, not the pairwise
+  // default 0.05: the local map's cells hold many points, so thin cells are real surfaces, and on
+  // the simulated warehouses 0.05 let the odometry drift ~5x more (docs/methods/mapping.md).
+  RegistrationOptions registration = [] {
+    RegistrationOptions r;
+    r.min_eigenvalue_ratio = 0.01;
+    return r;
+  }();
   double min_range_m = 0.5;              // m, closer returns are the robot itself
   double max_range_m = 60.0;             // m
   double voxel_m = 0.2;                  // m, leaf of the scan's voxel filter (0: off)

@@ -24,8 +24,15 @@ struct RegistrationOptions {
   int max_iterations = 30;                 // Newton iterations per resolution
   double translation_tolerance_m = 1e-3;   // m, stop when a step moves less than this ...
   double rotation_tolerance_rad = 1e-4;    // rad, ... and rotates less than this
+  // The two tolerances are multiplied by this on every level but the last (unitless, >= 1): a
+  // coarse level only has to reach the basin of the next one (10: 1 cm / 0.06 deg steps).
+  double coarse_tolerance_factor = 10.0;
   int min_points_per_cell = 5;             // cells with fewer points are dropped (count)
-  double min_eigenvalue_ratio = 0.01;      // covariance eigenvalue clamp (unitless)
+  // Covariance eigenvalue clamp: eigenvalues >= ratio * largest (unitless). 0.05 (sigma_min >=
+  // 0.22 sigma_max, ~3 cm in a 0.5 m cell) rather than PCL's 0.01: fine cells hold only a handful of
+  // voxel-filtered points, whose estimated plane thickness is noise; at 0.01 a few such cells with
+  // over-confident normals bias roll and yaw (velodyne_pair: 0.31 deg at 0.01, 0.15 deg at 0.05).
+  double min_eigenvalue_ratio = 0.05;
   // Eigenvalue floor (sigma_fraction * resolution)^2: thin (planar) cells get a thickness that
   // grows with the resolution, which widens the basin of the coarse levels (unitless; 0 = off).
   double min_sigma_fraction = 0.0;
