@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
       semmap::tools::add_synth_scans(app),
       semmap::tools::add_info(app),
       semmap::tools::add_simulate(app),
+      semmap::tools::add_map(app),
+      semmap::tools::add_register(app),
+      semmap::tools::add_optimize(app),
   };
   try {
     app.parse(argc, argv);
@@ -31,6 +34,9 @@ int main(int argc, char** argv) {
     std::cerr << "semmap: " << e.what() << "\n";
     return 2;
   } catch (const semmap::ParseError& e) {
+    std::cerr << "semmap: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {  // the libraries' "this input or option is rejected"
     std::cerr << "semmap: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

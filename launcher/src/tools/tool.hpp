@@ -18,5 +18,8 @@ struct Tool {
 Tool add_synth_scans(CLI::App& app);
 Tool add_info(CLI::App& app);
 Tool add_simulate(CLI::App& app);
+Tool add_map(CLI::App& app);
+Tool add_register(CLI::App& app);
+Tool add_optimize(CLI::App& app);
 
 }  // namespace semmap::tools

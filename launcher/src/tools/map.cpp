@@ -1,0 +1,101 @@
+// semmap map: lidar odometry and the keyframe pose graph over recorded scans, offline.
+// Writes DIR/trajectory.tum (every scan, map frame), keyframes.tum, odometry.tum (lidar odometry
+// alone), graph.g2o, map.pcd and map.png (docs/formats.md, "semmap map output").
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "semmap/core/g2o.hpp"
+#include "semmap/core/pcd.hpp"
+#include "semmap/core/tum.hpp"
+#include "semmap/mapping/map_render.hpp"
+#include "semmap/mapping/offline_mapper.hpp"
+#include "semmap/mapping/scan_sources.hpp"
+#include "tool.hpp"
+
+namespace semmap::tools {
+namespace {
+
+struct MapArgs {
+  std::string scans_dir, odometry_tum, carmen_log, kitti_dir, out_dir;
+  double rate_hz = 10.0;
+  double carmen_max_range_m = 50.0;
+  bool no_loop_closure = false;
+};
+
+int map(const MapArgs& args) {
+  const int inputs = !args.scans_dir.empty() + !args.carmen_log.empty() + !args.kitti_dir.empty();
+  if (inputs != 1) {
+    std::cerr << "semmap map: give exactly one of --scans DIR, --carmen LOG or --kitti DIR\n";
+    return 2;
+  }
+  if (!args.odometry_tum.empty() && args.scans_dir.empty()) {
+    std::cerr << "semmap map: --odometry goes with --scans\n";
+    return 2;
+  }
+  std::unique_ptr<mapping::ScanSource> source;
+  if (!args.scans_dir.empty()) source = mapping::open_scan_directory(args.scans_dir, args.odometry_tum, args.rate_hz);
+  if (!args.carmen_log.empty()) source = mapping::open_carmen(args.carmen_log, args.carmen_max_range_m);
+  if (!args.kitti_dir.empty()) source = mapping::open_kitti(args.kitti_dir);
+
+  mapping::MappingOptions options = source->planar() ? mapping::planar_laser_defaults() : mapping::MappingOptions{};
+  options.graph.loop_closure.enabled = !args.no_loop_closure;
+  std::cerr << "semmap map: " << source->description() << (source->planar() ? " (2D: SE(2) registration and graph)" : "")
+            << (args.no_loop_closure ? ", loop closure off" : "") << "\n";
+
+  std::size_t last_percent = 0;
+  const mapping::MappingResult result = mapping::run_mapping(*source, options, [&](std::size_t i, std::size_t n) {
+    const std::size_t percent = 100 * i / n;
+    if (percent >= last_percent + 10 || i == n) {
+      last_percent = percent;
+      std::cerr << "semmap map: " << percent << "% (" << i << " of " << n << " scans)\n";
+    }
+  });
+  if (result.keyframe_poses.empty()) {
+    std::cerr << "semmap map: no scan had points in range; nothing to map\n";
+    return 1;
+  }
+
+  std::filesystem::create_directories(args.out_dir);
+  const std::string out = args.out_dir + "/";
+  write_tum(out + "trajectory.tum", result.scan_poses);
+  write_tum(out + "keyframes.tum", result.keyframe_poses);
+  write_tum(out + "odometry.tum", result.odometry_poses);
+  write_g2o(out + "graph.g2o", result.graph);
+  write_pcd(out + "map.pcd", result.map);
+  std::vector<mapping::LoopLine> loops;
+  for (const auto& a : result.loop_closure_attempts) {
+    if (!a.accepted) continue;
+    loops.push_back({result.keyframe_poses[a.old_keyframe].T_frame_body.translation(),
+                     result.keyframe_poses[a.new_keyframe].T_frame_body.translation()});
+  }
+  mapping::write_map_png(out + "map.png", result.map, result.scan_poses, result.keyframe_poses, loops);
+
+  const double odometry_rate = result.odometry_ms_total > 0 ? 1000.0 * static_cast<double>(result.scans) / result.odometry_ms_total : 0.0;
+  std::printf("%zu scans (%zu not registered), %zu keyframes, %zu loop closures accepted of %zu tried\n", result.scans,
+              result.scans_not_registered, result.keyframe_poses.size(), result.loop_closures,
+              result.loop_closure_attempts.size());
+  std::printf("odometry %.1f s (%.1f scans/s), pose graph %.1f s; map %zu points\n", result.odometry_ms_total / 1000.0,
+              odometry_rate, result.graph_ms_total / 1000.0, result.map.size());
+  std::printf("wrote trajectory.tum, keyframes.tum, odometry.tum, graph.g2o, map.pcd, map.png to %s\n", args.out_dir.c_str());
+  return 0;
+}
+
+}  // namespace
+
+Tool add_map(CLI::App& app) {
+  auto* command = app.add_subcommand("map", "build a map offline: lidar odometry + pose graph with loop closure");
+  auto args = std::make_shared<MapArgs>();
+  command->add_option("--scans", args->scans_dir, "directory of .pcd/.ply scans (sensor frame), in name order");
+  command->add_option("--odometry", args->odometry_tum, "with --scans: TUM file, one wheel-odometry pose per scan (stamps + prior)");
+  command->add_option("--rate", args->rate_hz, "with --scans and no --odometry: scans per second")->capture_default_str();
+  command->add_option("--carmen", args->carmen_log, "CARMEN log (.log or .log.gz): FLASER ranges only");
+  command->add_option("--carmen-max-range", args->carmen_max_range_m, "CARMEN readings at or beyond this are no-returns, m")
+      ->capture_default_str();
+  command->add_option("--kitti", args->kitti_dir, "KITTI odometry sequence directory (velodyne/*.bin, times.txt)");
+  command->add_option("--out", args->out_dir, "output directory")->required();
+  command->add_flag("--no-loop-closure", args->no_loop_closure, "odometry and keyframes only");
+  return {command, [=] { return map(*args); }};
+}
+
+}  // namespace semmap::tools

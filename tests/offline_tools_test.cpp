@@ -1,0 +1,465 @@
+// The offline `semmap register` and `semmap optimize` tools, run as processes: their JSON output,
+// their accuracy on inputs with a known answer, and exit code 2 with the file named for bad input.
+#include <signal.h>
+#include <sys/wait.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "../components/core/tests/corpus.hpp"
+#include "process_harness.hpp"
+#include "semmap/core/g2o.hpp"
+#include "semmap/core/pcd.hpp"
+#include "semmap/core/synthetic_scans.hpp"
+
+namespace semmap::testing {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kPi = 3.14159265358979323846;
+
+struct ToolRun {
+  int exit_code = 999;  // or -signal, or 999 on timeout
+  std::string out;      // stdout
+  std::string err;      // stderr
+};
+
+// Runs build/bin/semmap with `args`, stdout and stderr captured separately (the JSON is on stdout).
+ToolRun run_semmap(const std::vector<std::string>& args, const std::string& dir,
+                   std::chrono::seconds timeout = std::chrono::seconds(120)) {
+  std::vector<std::string> argv_s = {std::string(SEMMAP_BINARY_DIR) + "/bin/semmap"};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  const std::string out_path = dir + "/tool.stdout", err_path = dir + "/tool.stderr";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int out = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (out < 0 || err < 0) _exit(127);
+    dup2(out, STDOUT_FILENO);
+    dup2(err, STDERR_FILENO);
+    std::vector<char*> argv;
+    for (auto& a : argv_s) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  ToolRun run;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  int status = 0;
+  for (;;) {
+    const pid_t done = waitpid(pid, &status, WNOHANG);
+    if (done == pid) {
+      run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+      break;
+    }
+    if (std::chrono::steady_clock::now() > deadline) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  run.out = read_file(out_path);
+  run.err = read_file(err_path);
+  return run;
+}
+
+double rotation_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return Eigen::AngleAxisd(a.transpose() * b).angle() * 180.0 / kPi;
+}
+
+Eigen::Isometry3d matrix_of(const nlohmann::json& j) {
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m(r, c) = j.at(static_cast<std::size_t>(4 * r + c)).get<double>();
+  return Eigen::Isometry3d(m);
+}
+
+// ---------------------------------------------------------------------------------------------
+// semmap register
+
+TEST(OfflineToolsRegister, FindsTheKnownMotionBetweenTwoSyntheticScans) {
+  const std::string dir = make_temp_dir("register_synth");
+  SyntheticScanOptions o;
+  o.scan_count = 6;
+  const SyntheticSequence seq = make_synthetic_sequence(o);
+  // Scan 5 is 0.5 m further along x and turned 0.1 rad (5.7 deg) more than scan 0.
+  write_pcd(dir + "/source.pcd", seq.scans[5]);
+  write_pcd(dir + "/target.pcd", seq.scans[0]);
+  const Eigen::Isometry3d truth = seq.T_map_sensor[0].T_frame_body.inverse() * seq.T_map_sensor[5].T_frame_body;
+
+  const ToolRun run = run_semmap({"register", dir + "/source.pcd", dir + "/target.pcd", "--json"}, dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);  // throws (fails the test) unless one JSON value
+  ASSERT_TRUE(j.is_object());
+  ASSERT_EQ(j.at("T_target_source").size(), 16u);
+  const Eigen::Isometry3d T = matrix_of(j.at("T_target_source"));
+  // The scans are exact ray casts of a room with pillars. With the default 0.2 m voxel filter the
+  // result is off by about 1 cm (z) and 0.3 deg (roll/pitch; measured 2026-12-14): the filtered
+  // sparse rings tilt the fine cells slightly. 5 cm / 0.5 deg is the acceptance of the real pair.
+  EXPECT_LT((T.translation() - truth.translation()).norm(), 0.05) << T.matrix();
+  EXPECT_LT(rotation_deg(T.linear(), truth.linear()), 0.5) << T.matrix();
+  EXPECT_NEAR(T.matrix()(3, 3), 1.0, 0.0);
+  EXPECT_TRUE(j.at("converged").get<bool>());
+  EXPECT_GT(j.at("iterations").get<int>(), 0);
+  EXPECT_GT(j.at("score").get<double>(), 0.0);
+  EXPECT_GT(j.at("time_ms").get<double>(), 0.0);
+
+  // The human form: four matrix rows, then the summary line.
+  const ToolRun human = run_semmap({"register", dir + "/source.pcd", dir + "/target.pcd"}, dir);
+  ASSERT_EQ(human.exit_code, 0) << human.err;
+  EXPECT_NE(human.out.find("converged yes, "), std::string::npos) << human.out;
+  EXPECT_NE(human.out.find(" iterations, score "), std::string::npos) << human.out;
+  EXPECT_NE(human.out.find(" ms\n"), std::string::npos) << human.out;
+  EXPECT_NE(human.out.find("translation "), std::string::npos) << human.out;
+
+  // --resolutions takes one comma-separated word, so the positionals may follow it.
+  const ToolRun two_levels =
+      run_semmap({"register", "--resolutions", "1,0.5", dir + "/source.pcd", dir + "/target.pcd", "--json"}, dir);
+  ASSERT_EQ(two_levels.exit_code, 0) << two_levels.err;
+  const Eigen::Isometry3d T2 = matrix_of(nlohmann::json::parse(two_levels.out).at("T_target_source"));
+  EXPECT_LT((T2.translation() - truth.translation()).norm(), 0.05) << T2.matrix();
+  const ToolRun bad_levels = run_semmap({"register", dir + "/source.pcd", dir + "/target.pcd", "--resolutions", "1,-1"}, dir);
+  EXPECT_EQ(bad_levels.exit_code, 2);
+  EXPECT_NE(bad_levels.err.find("--resolutions: must be > 0"), std::string::npos) << bad_levels.err;
+
+  // An initial guess (degrees) from the other side of the truth leads to the same answer.
+  const ToolRun guided = run_semmap({"register", dir + "/source.pcd", dir + "/target.pcd", "--json", "--init", "0.8",
+                                     "0.1", "0", "0", "0", "10"},
+                                    dir);
+  ASSERT_EQ(guided.exit_code, 0) << guided.err;
+  const Eigen::Isometry3d Tg = matrix_of(nlohmann::json::parse(guided.out).at("T_target_source"));
+  EXPECT_LT((Tg.translation() - truth.translation()).norm(), 0.05) << Tg.matrix();
+  EXPECT_LT(rotation_deg(Tg.linear(), truth.linear()), 0.5) << Tg.matrix();
+  fs::remove_all(dir);
+}
+
+TEST(OfflineToolsRegister, EmptyAndAllNanCloudsAreRejectedNamingTheFile) {
+  const std::string dir = make_temp_dir("register_empty");
+  SyntheticScanOptions o;
+  o.scan_count = 1;
+  write_pcd(dir + "/good.pcd", make_synthetic_sequence(o).scans[0]);
+  write_pcd(dir + "/empty.pcd", PointCloud{});
+  PointCloud nan;
+  nan.points.assign(100, Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+  write_pcd(dir + "/nan.pcd", nan);
+
+  for (const std::string bad : {"empty.pcd", "nan.pcd"}) {
+    SCOPED_TRACE(bad);
+    const ToolRun as_source = run_semmap({"register", dir + "/" + bad, dir + "/good.pcd"}, dir);
+    EXPECT_EQ(as_source.exit_code, 2) << as_source.out << as_source.err;
+    EXPECT_NE(as_source.err.find(dir + "/" + bad + ": the source cloud has no"), std::string::npos) << as_source.err;
+    const ToolRun as_target = run_semmap({"register", dir + "/good.pcd", dir + "/" + bad, "--json"}, dir);
+    EXPECT_EQ(as_target.exit_code, 2) << as_target.out << as_target.err;
+    EXPECT_NE(as_target.err.find(dir + "/" + bad + ": the target cloud has no"), std::string::npos) << as_target.err;
+    EXPECT_TRUE(as_target.out.empty()) << as_target.out;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(OfflineToolsRegister, TooFewPointsForAnyCellIsNotConvergedNotACrash) {
+  const std::string dir = make_temp_dir("register_sparse");
+  PointCloud few;
+  few.points = {{1, 0, 0}, {0, 1, 0}, {5, 5, 0}};  // fewer than min_points_per_cell in every cell
+  write_pcd(dir + "/few.pcd", few);
+  const ToolRun run = run_semmap({"register", dir + "/few.pcd", dir + "/few.pcd", "--json"}, dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  EXPECT_FALSE(j.at("converged").get<bool>());
+  EXPECT_EQ(j.at("iterations").get<int>(), 0);
+  EXPECT_TRUE(matrix_of(j.at("T_target_source")).isApprox(Eigen::Isometry3d::Identity()));
+  fs::remove_all(dir);
+}
+
+TEST(OfflineToolsRegister, UnknownExtensionAndUnreadableFileExitWithTwo) {
+  const std::string dir = make_temp_dir("register_ext");
+  SyntheticScanOptions o;
+  o.scan_count = 1;
+  write_pcd(dir + "/good.pcd", make_synthetic_sequence(o).scans[0]);
+  write_file(dir + "/cloud.xyz", "1 2 3\n");
+  const ToolRun ext = run_semmap({"register", dir + "/cloud.xyz", dir + "/good.pcd"}, dir);
+  EXPECT_EQ(ext.exit_code, 2);
+  EXPECT_NE(ext.err.find(dir + "/cloud.xyz: unknown point cloud kind"), std::string::npos) << ext.err;
+
+  write_file(dir + "/broken.pcd", "VERSION 0.7\nFIELDS x y z\n");
+  const ToolRun broken = run_semmap({"register", dir + "/good.pcd", dir + "/broken.pcd"}, dir);
+  EXPECT_EQ(broken.exit_code, 2);
+  EXPECT_NE(broken.err.find(dir + "/broken.pcd"), std::string::npos) << broken.err;
+
+  const ToolRun init = run_semmap({"register", dir + "/good.pcd", dir + "/good.pcd", "--init", "1", "2"}, dir);
+  EXPECT_EQ(init.exit_code, 2) << init.err;
+  fs::remove_all(dir);
+}
+
+// ---------------------------------------------------------------------------------------------
+// semmap optimize
+
+struct Pose2 {
+  double x, y, th;
+};
+
+Pose2 compose(const Pose2& a, const Pose2& b) {
+  return {a.x + std::cos(a.th) * b.x - std::sin(a.th) * b.y, a.y + std::sin(a.th) * b.x + std::cos(a.th) * b.y,
+          a.th + b.th};
+}
+Pose2 between(const Pose2& a, const Pose2& b) {
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  return {std::cos(a.th) * dx + std::sin(a.th) * dy, -std::sin(a.th) * dx + std::cos(a.th) * dy,
+          std::atan2(std::sin(b.th - a.th), std::cos(b.th - a.th))};
+}
+double angle_diff(double a, double b) { return std::abs(std::atan2(std::sin(a - b), std::cos(a - b))); }
+
+// An octagon loop of 8 poses (1 m sides, 45 deg turns): odometry with noise (sigma 1 cm, 0.005 rad;
+// information 1e4, 1e4, 4e4) and one exact loop closure 7 -> 0. VERTEX lines hold dead reckoning,
+// except for vertices 3 and 5, which have none.
+struct Graph2 {
+  std::vector<Pose2> truth;
+  std::string text;
+};
+
+Graph2 octagon_graph() {
+  Graph2 g;
+  Pose2 p{0, 0, 0};
+  for (int i = 0; i < 8; ++i) {
+    g.truth.push_back(p);
+    p = compose(p, {1.0, 0.0, kPi / 4});
+  }
+  std::mt19937 rng(7);
+  std::normal_distribution<double> nt(0.0, 0.01), nr(0.0, 0.005);
+  std::ostringstream edges, vertices;
+  edges.precision(17);
+  vertices.precision(17);
+  Pose2 dead = g.truth[0];
+  vertices << "VERTEX_SE2 0 0 0 0\n";
+  for (int i = 0; i + 1 < 8; ++i) {
+    Pose2 m = between(g.truth[static_cast<std::size_t>(i)], g.truth[static_cast<std::size_t>(i + 1)]);
+    m.x += nt(rng);
+    m.y += nt(rng);
+    m.th += nr(rng);
+    edges << "EDGE_SE2 " << i << " " << i + 1 << " " << m.x << " " << m.y << " " << m.th
+          << " 10000 0 0 10000 0 40000\n";
+    dead = compose(dead, m);
+    if (i + 1 != 3 && i + 1 != 5) vertices << "VERTEX_SE2 " << i + 1 << " " << dead.x << " " << dead.y << " " << dead.th << "\n";
+  }
+  const Pose2 lc = between(g.truth[7], g.truth[0]);
+  edges << "EDGE_SE2 7 0 " << lc.x << " " << lc.y << " " << lc.th << " 10000 0 0 10000 0 40000\n";
+  g.text = "# octagon test graph\n" + vertices.str() + edges.str();
+  return g;
+}
+
+TEST(OfflineToolsOptimize, Optimises2DLoopWithMissingVertexLines) {
+  const std::string dir = make_temp_dir("optimize_2d");
+  const Graph2 g = octagon_graph();
+  write_file(dir + "/in.g2o", g.text);
+  for (const std::string init : {"chordal", "as-given", "spanning-tree"}) {
+    SCOPED_TRACE(init);
+    const ToolRun run = run_semmap({"optimize", dir + "/in.g2o", "--out", dir + "/out.g2o", "--json", "--init", init}, dir);
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_NE(run.err.find("semmap optimize: 8 vertices, 8 edges (se2), " + init + " initialisation"), std::string::npos)
+        << run.err;
+    const nlohmann::json j = nlohmann::json::parse(run.out);
+    EXPECT_EQ(j.at("vertices").get<int>(), 8);
+    EXPECT_EQ(j.at("edges").get<int>(), 8);
+    EXPECT_EQ(j.at("kind").get<std::string>(), "se2");
+    EXPECT_LT(j.at("final_cost").get<double>(), j.at("initial_cost").get<double>());
+    EXPECT_LE(j.at("final_se_sync").get<double>(), j.at("initial_se_sync").get<double>());
+    EXPECT_TRUE(j.at("converged").get<bool>());
+    EXPECT_GT(j.at("iterations").get<int>(), 0);
+    EXPECT_GE(j.at("init_time_ms").get<double>(), 0.0);
+    EXPECT_GT(j.at("time_ms").get<double>(), 0.0);
+    EXPECT_FALSE(fs::exists(dir + "/out.g2o.tmp"));
+
+    const PoseGraph out = read_g2o(dir + "/out.g2o");
+    ASSERT_EQ(out.vertices.size(), 8u);
+    EXPECT_EQ(out.edges.size(), 8u);
+    for (const PoseGraph::Vertex& v : out.vertices) {
+      SCOPED_TRACE(v.id);
+      EXPECT_TRUE(v.has_estimate);  // vertices 3 and 5 got an estimate too
+      const Pose2& t = g.truth[static_cast<std::size_t>(v.id)];
+      const Eigen::Vector3d p = v.T_world_vertex.translation();
+      const Eigen::Matrix3d r = v.T_world_vertex.linear();
+      // 7 odometry steps of 1 cm / 0.005 rad noise, closed by an exact loop: a few cm at most.
+      EXPECT_LT(std::hypot(p.x() - t.x, p.y() - t.y), 0.05);
+      EXPECT_LT(angle_diff(std::atan2(r(1, 0), r(0, 0)), t.th), 0.02);
+    }
+  }
+  fs::remove_all(dir);
+}
+
+TEST(OfflineToolsOptimize, HumanOutputNamesBothCosts) {
+  const std::string dir = make_temp_dir("optimize_human");
+  write_file(dir + "/in.g2o", octagon_graph().text);
+  const ToolRun run = run_semmap({"optimize", dir + "/in.g2o", "--out", dir + "/out.g2o", "--robust"}, dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("8 vertices, 8 edges (2D)"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("chi2 cost"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("SE-Sync objective f: initial "), std::string::npos) << run.out;
+  EXPECT_TRUE(fs::exists(dir + "/out.g2o"));
+  fs::remove_all(dir);
+}
+
+TEST(OfflineToolsOptimize, Optimises3DLoop) {
+  const std::string dir = make_temp_dir("optimize_3d");
+  // Six poses on a rising, turning path; noisy odometry (1 cm, ~0.3 deg), exact loop closure 5 -> 0.
+  std::vector<Eigen::Isometry3d> truth;
+  for (int i = 0; i < 6; ++i) {
+    const double a = 2 * kPi * i / 6;
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = Eigen::Vector3d(3 * std::cos(a), 3 * std::sin(a), 0.2 * i);
+    T.linear() = (Eigen::AngleAxisd(a + kPi / 2, Eigen::Vector3d::UnitZ()) *
+                  Eigen::AngleAxisd(0.05 * i, Eigen::Vector3d::UnitX()))
+                     .toRotationMatrix();
+    truth.push_back(T);
+  }
+  std::mt19937 rng(11);
+  std::normal_distribution<double> nt(0.0, 0.01), nr(0.0, 0.005);
+  std::ostringstream s;
+  s.precision(17);
+  const std::string info = " 10000 0 0 0 0 0 10000 0 0 0 0 10000 0 0 0 40000 0 0 40000 0 40000\n";
+  auto quat = [&](const Eigen::Isometry3d& T) {
+    const Eigen::Quaterniond q(T.linear());
+    std::ostringstream o;
+    o.precision(17);
+    o << T.translation().x() << " " << T.translation().y() << " " << T.translation().z() << " " << q.x() << " "
+      << q.y() << " " << q.z() << " " << q.w();
+    return o.str();
+  };
+  Eigen::Isometry3d dead = truth[0];
+  s << "VERTEX_SE3:QUAT 0 " << quat(truth[0]) << "\n";
+  std::ostringstream edges;
+  for (int i = 0; i + 1 < 6; ++i) {
+    Eigen::Isometry3d m = truth[static_cast<std::size_t>(i)].inverse() * truth[static_cast<std::size_t>(i + 1)];
+    m.translation() += Eigen::Vector3d(nt(rng), nt(rng), nt(rng));
+    m.linear() = m.linear() * Eigen::AngleAxisd(nr(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                 Eigen::AngleAxisd(nr(rng), Eigen::Vector3d::UnitX()).toRotationMatrix();
+    dead = dead * m;
+    if (i + 1 != 2) s << "VERTEX_SE3:QUAT " << i + 1 << " " << quat(dead) << "\n";  // vertex 2 has none
+    edges << "EDGE_SE3:QUAT " << i << " " << i + 1 << " " << quat(m) << info;
+  }
+  edges << "EDGE_SE3:QUAT 5 0 " << quat(truth[5].inverse() * truth[0]) << info;
+  write_file(dir + "/in.g2o", s.str() + edges.str());
+
+  const ToolRun run = run_semmap({"optimize", dir + "/in.g2o", "--out", dir + "/out.g2o", "--json"}, dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j.at("kind").get<std::string>(), "se3");
+  EXPECT_EQ(j.at("vertices").get<int>(), 6);
+  EXPECT_EQ(j.at("edges").get<int>(), 6);
+  EXPECT_LT(j.at("final_cost").get<double>(), j.at("initial_cost").get<double>());
+  EXPECT_TRUE(j.at("converged").get<bool>());
+  const PoseGraph out = read_g2o(dir + "/out.g2o");
+  ASSERT_EQ(out.vertices.size(), 6u);
+  for (const PoseGraph::Vertex& v : out.vertices) {
+    SCOPED_TRACE(v.id);
+    const Eigen::Isometry3d& t = truth[static_cast<std::size_t>(v.id)];
+    EXPECT_LT((v.T_world_vertex.translation() - t.translation()).norm(), 0.05);
+    EXPECT_LT(rotation_deg(v.T_world_vertex.linear(), t.linear()), 1.0);
+  }
+  fs::remove_all(dir);
+}
+
+class OfflineToolsOptimizeRejects : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = make_temp_dir("optimize_bad"); }
+  void TearDown() override { fs::remove_all(dir_); }
+  ToolRun optimize(const std::string& text) {
+    write_file(dir_ + "/in.g2o", text);
+    ToolRun run = run_semmap({"optimize", dir_ + "/in.g2o", "--out", dir_ + "/out.g2o", "--json"}, dir_);
+    EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
+    EXPECT_NE(run.err.find(dir_ + "/in.g2o"), std::string::npos) << run.err;
+    EXPECT_TRUE(run.out.empty()) << run.out;
+    EXPECT_FALSE(fs::exists(dir_ + "/out.g2o"));
+    EXPECT_FALSE(fs::exists(dir_ + "/out.g2o.tmp"));
+    return run;
+  }
+  std::string dir_;
+};
+
+const char* const kTriangle =
+    "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_SE2 2 1 1 0\n"
+    "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 1 2 0 1 0 1 0 0 1 0 1\n";
+
+TEST_F(OfflineToolsOptimizeRejects, FixOfAVertexNoElementNames) {
+  // g2o files name vertices by edges alone (manhattan.g2o has no VERTEX line), so an edge cannot
+  // name a missing vertex; a FIX line can.
+  const ToolRun run = optimize(std::string(kTriangle) + "FIX 42\n");
+  EXPECT_NE(run.err.find("in.g2o:6: FIX of vertex 42"), std::string::npos) << run.err;
+}
+
+TEST_F(OfflineToolsOptimizeRejects, DisconnectedVertex) {
+  const ToolRun run = optimize(std::string(kTriangle) + "VERTEX_SE2 9 5 5 0\n");
+  EXPECT_NE(run.err.find("vertex 9 is not connected"), std::string::npos) << run.err;
+}
+
+TEST_F(OfflineToolsOptimizeRejects, SingularInformationMatrix) {
+  // Positive semi-definite (the reader accepts it) but not definite: the optimiser rejects it.
+  const ToolRun run = optimize(std::string(kTriangle) + "EDGE_SE2 0 2 1 1 0 0 0 0 0 0 0\n");
+  EXPECT_NE(run.err.find("edge 0 -> 2 has an information matrix that is not positive definite"), std::string::npos)
+      << run.err;
+}
+
+TEST_F(OfflineToolsOptimizeRejects, IndefiniteInformationMatrix) {
+  const ToolRun run = optimize(std::string(kTriangle) + "EDGE_SE2 0 2 1 1 0 -1 0 0 1 0 1\n");
+  EXPECT_NE(run.err.find("in.g2o:6:"), std::string::npos) << run.err;
+}
+
+TEST_F(OfflineToolsOptimizeRejects, UnreadableFile) {
+  const ToolRun run = optimize("VERTEX_SE2 0 0 0\n");
+  EXPECT_NE(run.err.find("in.g2o:1:"), std::string::npos) << run.err;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Real data (../shared/data), skipped when absent.
+
+TEST(OfflineToolsSharedData, RegistersVelodynePairLikeSmallGicp) {
+  SEMMAP_REQUIRE_SHARED_DATA(data);
+  const std::string dir = make_temp_dir("register_velodyne");
+  const std::string pair = data + "/scans/velodyne_pair";
+  std::ifstream in(pair + "/T_target_source.small_gicp.txt");
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) in >> m(r, c);
+  ASSERT_TRUE(in) << "cannot read the reference transform";
+  const Eigen::Isometry3d reference(m);
+  const ToolRun run = run_semmap({"register", pair + "/source.pcd", pair + "/target.pcd", "--json"}, dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  const Eigen::Isometry3d T = matrix_of(j.at("T_target_source"));
+  EXPECT_LT((T.translation() - reference.translation()).norm(), 0.05) << T.matrix();
+  EXPECT_LT(rotation_deg(T.linear(), reference.linear()), 0.5) << T.matrix();
+  EXPECT_TRUE(j.at("converged").get<bool>());
+  fs::remove_all(dir);
+}
+
+TEST(OfflineToolsSharedData, OptimisesIntelToTheSeSyncOptimum) {
+  SEMMAP_REQUIRE_SHARED_DATA(data);
+  const std::string dir = make_temp_dir("optimize_intel");
+  const ToolRun run =
+      run_semmap({"optimize", data + "/pose_graphs/intel.g2o", "--out", dir + "/intel.g2o", "--json"}, dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j.at("vertices").get<int>(), 1728);
+  EXPECT_EQ(j.at("edges").get<int>(), 2512);
+  EXPECT_EQ(j.at("kind").get<std::string>(), "se2");
+  // SE-Sync's published certified optimum for intel: f* = 5.235e1.
+  EXPECT_NEAR(j.at("final_se_sync").get<double>(), 52.35, 52.35 * 1e-3);
+  EXPECT_EQ(read_g2o(dir + "/intel.g2o").vertices.size(), 1728u);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace semmap::testing
