@@ -2,7 +2,8 @@
 add_library(semmap_launcher_lib STATIC
   src/launch_config.cpp src/child_process.cpp src/launcher.cpp src/builtin_components.cpp)
 target_include_directories(semmap_launcher_lib PUBLIC src)
-target_link_libraries(semmap_launcher_lib PUBLIC semmap::runtime semmap_player_node semmap_recorder_node semmap_sim_node)
+target_link_libraries(semmap_launcher_lib PUBLIC semmap::runtime semmap_player_node semmap_recorder_node semmap_sim_node
+  semmap_odometry_node semmap_pose_graph_node)
 semmap_target_defaults(semmap_launcher_lib)
 
 add_executable(semmap-launch src/launch_main.cpp)
@@ -11,9 +12,11 @@ semmap_target_defaults(semmap-launch)
 
 # One file per subcommand under src/tools/.
 add_executable(semmap src/semmap_main.cpp
-  src/tools/synth_scans.cpp src/tools/info.cpp src/tools/simulate.cpp)
+  src/tools/synth_scans.cpp src/tools/info.cpp src/tools/simulate.cpp src/tools/map.cpp
+  src/tools/register.cpp src/tools/optimize.cpp)
 target_include_directories(semmap PRIVATE src)
-target_link_libraries(semmap PRIVATE semmap::core semmap::sim semmap::registration semmap::pose_graph CLI11::CLI11)
+target_link_libraries(semmap PRIVATE semmap::core semmap::sim semmap::registration semmap::pose_graph semmap::mapping CLI11::CLI11
+  nlohmann_json::nlohmann_json)
 semmap_target_defaults(semmap)
 
 semmap_add_test(launcher_tests SOURCES tests/launch_config_test.cpp LIBS semmap_launcher_lib)

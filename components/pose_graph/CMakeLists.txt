@@ -7,3 +7,5 @@ semmap_add_library(pose_graph
   PRIVATE_LIBS Ceres::ceres)
 
 semmap_add_test(pose_graph_tests SOURCES tests/pose_graph_test.cpp LIBS semmap::pose_graph TIMEOUT 300)
+
+semmap_add_node(pose_graph SOURCES node/pose_graph_node.cpp)

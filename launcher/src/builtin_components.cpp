@@ -1,6 +1,8 @@
 #include "builtin_components.hpp"
 
+#include "odometry_node.hpp"
 #include "player_node.hpp"
+#include "pose_graph_node.hpp"
 #include "recorder_node.hpp"
 #include "sim_node.hpp"
 
@@ -11,6 +13,8 @@ runtime::ComponentRegistry builtin_components() {
   player::register_player_component(registry);
   recorder::register_recorder_component(registry);
   sim::register_sim_component(registry);
+  odometry::register_odometry_component(registry);
+  pose_graph::register_pose_graph_component(registry);
   return registry;
 }
 

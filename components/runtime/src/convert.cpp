@@ -99,4 +99,24 @@ Trajectory from_msg(const msg::Trajectory& in) {
   return trajectory;
 }
 
+void to_msg(const Keyframe& keyframe, const std::string& robot_id, msg::Keyframe& out) {
+  out.robot_id(robot_id);
+  out.header().stamp_ns(keyframe.stamp_ns);
+  out.header().frame_id("odom");
+  out.id(keyframe.id);
+  out.pose(to_msg(keyframe.T_odom_sensor));
+  out.covariance(to_msg(keyframe.covariance_from_previous));
+  to_msg(keyframe.cloud, robot_id, out.cloud());
+}
+
+Keyframe from_msg(const msg::Keyframe& in) {
+  Keyframe keyframe;
+  keyframe.id = in.id();
+  keyframe.stamp_ns = in.header().stamp_ns();
+  keyframe.T_odom_sensor = from_msg(in.pose());
+  keyframe.covariance_from_previous = from_msg(in.covariance());
+  keyframe.cloud = from_msg(in.cloud());
+  return keyframe;
+}
+
 }  // namespace semmap::runtime

@@ -5,9 +5,11 @@
 #include <string>
 
 #include <semmap/msg/Common.h>
+#include <semmap/msg/Keyframe.h>
 #include <semmap/msg/PointCloud.h>
 #include <semmap/msg/Trajectory.h>
 
+#include "semmap/core/keyframe.hpp"
 #include "semmap/core/point_cloud.hpp"
 #include "semmap/core/pose.hpp"
 
@@ -26,5 +28,9 @@ PointCloud from_msg(const msg::PointCloud& cloud);
 msg::Trajectory to_msg(const Trajectory& trajectory, const std::string& robot_id, const std::string& frame_id,
                        std::int64_t stamp_ns);
 Trajectory from_msg(const msg::Trajectory& trajectory);
+
+// header.frame_id is "odom": the keyframe's pose is the odometry's T_odom_sensor.
+void to_msg(const Keyframe& keyframe, const std::string& robot_id, msg::Keyframe& out);
+Keyframe from_msg(const msg::Keyframe& keyframe);
 
 }  // namespace semmap::runtime

@@ -22,6 +22,13 @@ inline const TopicSpec kGroundTruth{"semmap/ground_truth", "map"};
 inline const TopicSpec kKeyframes{"semmap/keyframes", "lossless"};
 // Odometry at scan rate (semmap::msg::Odometry): wheel odometry from a robot or the simulator.
 inline const TopicSpec kWheelOdometry{"semmap/wheel_odometry", "stream"};
+// Lidar odometry at scan rate (semmap::msg::Odometry, frame "odom": the first scan's pose).
+inline const TopicSpec kLidarOdometry{"semmap/odometry", "stream"};
+// Optimised keyframe poses of the pose graph, T_map_sensor (semmap::msg::Trajectory), map-like:
+// a late joiner gets the latest.
+inline const TopicSpec kPoses{"semmap/poses", "map"};
+// The assembled, voxel-filtered 3D map (semmap::msg::PointCloud, frame "map"), map-like.
+inline const TopicSpec kMapCloud{"semmap/map_cloud", "map"};
 // People detected by a robot's detector (semmap::msg::PeopleDetections).
 inline const TopicSpec kPeople{"semmap/people", "stream"};
 // Component heartbeats (semmap::msg::Status), keyed by robot and component.
@@ -43,7 +50,10 @@ inline std::vector<KnownTopic> known_topics() {
           {topics::kKeyframes, MessageKind::kKeyframe},
           {topics::kStatus, MessageKind::kStatus},
           {topics::kWheelOdometry, MessageKind::kOdometry},
-          {topics::kPeople, MessageKind::kPeople}};
+          {topics::kPeople, MessageKind::kPeople},
+          {topics::kLidarOdometry, MessageKind::kOdometry},
+          {topics::kPoses, MessageKind::kTrajectory},
+          {topics::kMapCloud, MessageKind::kPointCloud}};
 }
 
 inline std::optional<KnownTopic> find_known_topic(const std::string& name) {

@@ -1,0 +1,159 @@
+// The odometry component: lidar odometry of one robot. In: semmap/scans (and, with
+// use_wheel_odometry, semmap/wheel_odometry as the motion prior). Out: semmap/odometry at scan rate
+// and semmap/keyframes (lossless) for the pose graph. Scans are registered on the component's own
+// thread; when it falls behind, the oldest queued scans are dropped and counted.
+#include "odometry_node.hpp"
+
+#include <semmap/msg/KeyframePubSubTypes.h>
+#include <semmap/msg/OdometryPubSubTypes.h>
+#include <semmap/msg/PointCloudPubSubTypes.h>
+
+#include <atomic>
+#include <map>
+#include <mutex>
+
+#include "odometry_params.hpp"
+#include "semmap/core/format.hpp"
+#include "semmap/runtime/convert.hpp"
+#include "semmap/runtime/reader.hpp"
+#include "semmap/runtime/work_queue.hpp"
+#include "semmap/runtime/worker.hpp"
+#include "semmap/runtime/writer.hpp"
+
+namespace semmap::odometry {
+namespace {
+
+class OdometryNode : public runtime::Component {
+ public:
+  void configure(const config::Node& params) override {
+    read_odometry_options(params, options_);
+    use_wheel_odometry_ = params.optional("use_wheel_odometry", use_wheel_odometry_);
+    queue_capacity_ = params.optional("queue_capacity", queue_capacity_);
+    params.check(require_in_range("queue_capacity", queue_capacity_, 1, 100000));
+    wheel_wait_ms_ = params.optional("wheel_wait_ms", wheel_wait_ms_);
+    params.check(require_in_range("wheel_wait_ms", wheel_wait_ms_, 0, 10000));
+  }
+
+  void start(runtime::ComponentContext& context) override {
+    context_ = &context;
+    odometry_ = std::make_unique<LidarOdometry>(options_);
+    scans_ = std::make_unique<runtime::WorkQueue<PointCloud>>(static_cast<std::size_t>(queue_capacity_));
+    odometry_writer_ =
+        std::make_unique<runtime::Writer<msg::OdometryPubSubType>>(context.participant, runtime::topics::kLidarOdometry);
+    keyframe_writer_ =
+        std::make_unique<runtime::Writer<msg::KeyframePubSubType>>(context.participant, runtime::topics::kKeyframes);
+    const auto on_error = [this](const std::string& why) { report_failure(why); };
+    if (use_wheel_odometry_) {
+      wheel_reader_ = std::make_unique<runtime::Reader<msg::OdometryPubSubType>>(
+          context.participant, runtime::topics::kWheelOdometry,
+          [this](const msg::Odometry& m) {
+            {
+              std::lock_guard<std::mutex> lock(wheel_mutex_);
+              wheel_[m.header().stamp_ns()] = runtime::from_msg(m.pose());
+              while (wheel_.size() > 200) wheel_.erase(wheel_.begin());
+            }
+            wheel_arrived_.notify_all();
+          },
+          context.robot_id, on_error);
+    }
+    scan_reader_ = std::make_unique<runtime::Reader<msg::PointCloudPubSubType>>(
+        context.participant, runtime::topics::kScans,
+        [this](const msg::PointCloud& m) {
+          scans_->push(runtime::from_msg(m));
+          counters_.samples_in++;
+        },
+        context.robot_id, on_error);
+    context.logger.info("lidar odometry: resolutions " + std::to_string(options_.registration.resolutions_m.size()) +
+                        " levels, keyframe every " + format_number(options_.keyframe_translation_m) + " m / " +
+                        format_number(options_.keyframe_rotation_rad * 180.0 / M_PI) + " deg, prior " +
+                        (use_wheel_odometry_ ? "wheel odometry" : "constant velocity"));
+    worker_.start([this] { run(); });
+  }
+
+  void stop() override {
+    scan_reader_.reset();
+    wheel_reader_.reset();
+    if (scans_) scans_->close();  // the worker drains what is queued, then ends
+    wheel_arrived_.notify_all();
+    worker_.stop();
+    odometry_writer_.reset();
+    keyframe_writer_.reset();
+  }
+
+  std::string progress() const override {
+    return std::to_string(processed_) + " scans, " + std::to_string(keyframes_) + " keyframes, " +
+           std::to_string(scans_ ? scans_->dropped() : 0) + " dropped, last " + format_number(last_ms_) + " ms";
+  }
+
+ private:
+  // The wheel pose with this stamp, waiting a little for it (it may arrive just after the scan).
+  std::optional<Eigen::Isometry3d> wheel_pose_at(std::int64_t stamp_ns) {
+    if (!use_wheel_odometry_) return std::nullopt;
+    std::unique_lock<std::mutex> lock(wheel_mutex_);
+    wheel_arrived_.wait_for(lock, std::chrono::milliseconds(wheel_wait_ms_),
+                            [&] { return wheel_.count(stamp_ns) > 0 || (!wheel_.empty() && wheel_.rbegin()->first > stamp_ns); });
+    const auto it = wheel_.find(stamp_ns);
+    if (it == wheel_.end()) return std::nullopt;
+    return it->second;
+  }
+
+  void run() {
+    const std::string& robot = context_->robot_id;
+    msg::Keyframe keyframe_msg;
+    while (auto scan = scans_->pop()) {
+      const OdometryStep step = odometry_->process(*scan, wheel_pose_at(scan->stamp_ns));
+      last_ms_ = step.time_ms;
+      ++processed_;
+      msg::Odometry odometry;
+      odometry.robot_id(robot);
+      odometry.header().stamp_ns(step.stamp_ns);
+      odometry.header().frame_id("odom");
+      odometry.child_frame_id("sensor");
+      odometry.pose(runtime::to_msg(step.T_odom_sensor));
+      odometry.covariance(runtime::to_msg(step.covariance.allFinite() ? step.covariance : Covariance6(Covariance6::Identity())));
+      odometry_writer_->write(odometry);
+      counters_.samples_out++;
+      if (!step.registered && processed_ > 1 && !step.keyframe) {
+        context_->logger.warn("scan " + std::to_string(scan->seq) + " not registered (" + step.message +
+                              "); kept the motion prediction");
+      }
+      if (step.keyframe) {
+        runtime::to_msg(*step.keyframe, robot, keyframe_msg);
+        if (!keyframe_writer_->write(keyframe_msg)) {
+          report_failure("could not publish keyframe " + std::to_string(step.keyframe->id) + " (pose graph not keeping up)");
+          return;
+        }
+        ++keyframes_;
+        counters_.samples_out++;
+      }
+    }
+  }
+
+  LidarOdometryOptions options_;
+  bool use_wheel_odometry_ = true;
+  int queue_capacity_ = 20;
+  int wheel_wait_ms_ = 50;
+  runtime::ComponentContext* context_ = nullptr;
+  std::unique_ptr<LidarOdometry> odometry_;
+  std::unique_ptr<runtime::WorkQueue<PointCloud>> scans_;
+  std::unique_ptr<runtime::Reader<msg::PointCloudPubSubType>> scan_reader_;
+  std::unique_ptr<runtime::Reader<msg::OdometryPubSubType>> wheel_reader_;
+  std::unique_ptr<runtime::Writer<msg::OdometryPubSubType>> odometry_writer_;
+  std::unique_ptr<runtime::Writer<msg::KeyframePubSubType>> keyframe_writer_;
+  std::mutex wheel_mutex_;
+  std::condition_variable wheel_arrived_;
+  std::map<std::int64_t, Eigen::Isometry3d> wheel_;
+  runtime::Worker worker_;
+  std::atomic<std::uint64_t> processed_{0};
+  std::atomic<std::uint64_t> keyframes_{0};
+  std::atomic<double> last_ms_{0.0};
+};
+
+}  // namespace
+
+void register_odometry_component(runtime::ComponentRegistry& registry) {
+  registry.add("odometry", "lidar odometry: scan-to-local-map D2D-NDT with a soft motion prior; odometry and keyframes",
+               [] { return std::make_unique<OdometryNode>(); });
+}
+
+}  // namespace semmap::odometry

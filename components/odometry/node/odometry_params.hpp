@@ -1,0 +1,27 @@
+#pragma once
+// The odometry component's params (docs/configuration.md, "odometry"), strictly read.
+
+#include "semmap/core/config.hpp"
+#include "semmap/odometry/lidar_odometry.hpp"
+
+namespace semmap::odometry {
+
+inline void read_odometry_options(const config::Node& params, LidarOdometryOptions& o) {
+  o.registration.resolutions_m = params.optional_list("resolutions_m", o.registration.resolutions_m);
+  o.registration.planar = params.optional("planar", o.registration.planar);
+  o.min_range_m = params.optional("min_range_m", o.min_range_m);
+  o.max_range_m = params.optional("max_range_m", o.max_range_m);
+  o.voxel_m = params.optional("voxel_m", o.voxel_m);
+  o.keyframe_translation_m = params.optional("keyframe_translation_m", o.keyframe_translation_m);
+  o.keyframe_rotation_rad = params.optional("keyframe_rotation_deg", o.keyframe_rotation_rad * 180.0 / M_PI) * M_PI / 180.0;
+  o.local_map_keyframes = params.optional("local_map_keyframes", o.local_map_keyframes);
+  o.use_prior = params.optional("use_prior", o.use_prior);
+  o.prior_sigma_translation_m = params.optional("prior_sigma_translation_m", o.prior_sigma_translation_m);
+  o.prior_sigma_rotation_rad = params.optional("prior_sigma_rotation_deg", o.prior_sigma_rotation_rad * 180.0 / M_PI) * M_PI / 180.0;
+  auto error = o.Validate();
+  if (error && error->field == "keyframe_rotation_rad") error->field = "keyframe_rotation_deg";
+  if (error && error->field == "prior_sigma_rotation_rad") error->field = "prior_sigma_rotation_deg";
+  params.check(error);
+}
+
+}  // namespace semmap::odometry

@@ -1,0 +1,74 @@
+// The mapping components under the launcher: sim -> odometry -> pose_graph, recorded, all real
+// processes over Fast DDS on the test's own domain.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+
+#include "process_harness.hpp"
+#include "semmap/core/g2o.hpp"
+#include "semmap/core/pcd.hpp"
+#include "semmap/core/tum.hpp"
+#include "semmap/mapping/trajectory_metrics.hpp"
+
+namespace semmap::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+TEST(MappingSystem, OdometryAndPoseGraphMapTheSimulatorsScans) {
+  const std::string dir = make_temp_dir("mapping");
+  const std::string world = std::string(SEMMAP_SOURCE_DIR) + "/config/worlds/coop_like.yaml";
+  write_file(dir + "/launch.yaml",
+             "launch: {run_until_done: [robot1/sim], linger_s: 3}\n"
+             "robots:\n"
+             "  - id: robot1\n"
+             "    components:\n"
+             "      - type: sim\n"
+             "        process: own\n"
+             "        params:\n"
+             "          world: " + world + "\n"
+             "          real_time_factor: 2\n"
+             "          wait_for_readers: 1\n"
+             "          simulation: {duration_s: 20, lidar: {azimuth_step_deg: 0.4}}\n"
+             "      - type: odometry\n"
+             "        process: own\n"
+             "      - type: pose_graph\n"
+             "        params: {out_dir: " + dir + "/graph, map_period_s: 2}\n"
+             "      - type: recorder\n"
+             "        params:\n"
+             "          out_dir: " + dir + "/out\n"
+             "          topics: [{topic: semmap/keyframes, write_clouds: false}, {topic: semmap/odometry},\n"
+             "                   {topic: semmap/poses}, {topic: semmap/map_cloud}, {topic: semmap/ground_truth}]\n");
+  LaunchedProcess launcher({launcher_path(), dir + "/launch.yaml"}, unique_domain_id(), dir + "/launch.log");
+  ASSERT_EQ(launcher.wait(150s), 0) << launcher.log();
+
+  // 201 scans (0 to 20 s) at 20 scans/s, every one registered and published at scan rate.
+  const Trajectory odometry = read_tum(dir + "/out/robot1/odometry.tum");
+  EXPECT_EQ(odometry.size(), 201u) << launcher.log();
+  // Keyframes about every metre of the ~19 m driven; the pose graph's last poses hold them all.
+  const Trajectory keyframes = read_tum(dir + "/out/robot1/keyframes.tum");
+  EXPECT_GE(keyframes.size(), 15u);
+  const Trajectory poses = read_tum(dir + "/out/robot1/poses.tum");
+  EXPECT_EQ(poses.size(), keyframes.size());
+  // The map cloud was published (map QoS) and recorded at least once.
+  EXPECT_FALSE(csv_rows(dir + "/out/robot1/map_cloud/index.csv").empty());
+
+  // The optimised keyframe poses follow the truth (map frame = first sensor pose; ATE aligns).
+  const Trajectory truth = read_tum(dir + "/out/robot1/ground_truth.tum");
+  const mapping::AbsoluteError ate = mapping::absolute_trajectory_error(poses, truth);
+  EXPECT_EQ(ate.translation_m.count, poses.size());
+  EXPECT_LT(ate.translation_m.rmse, 0.2) << "ATE of the pose graph's keyframes";
+
+  // On stop the pose graph wrote its graph and map.
+  const PoseGraph graph = read_g2o(dir + "/graph/graph.g2o");
+  EXPECT_EQ(graph.vertices.size(), keyframes.size());
+  EXPECT_GE(graph.edges.size(), keyframes.size() - 1);
+  EXPECT_GT(read_pcd(dir + "/graph/map.pcd").size(), 1000u);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace semmap::testing
