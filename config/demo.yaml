@@ -1,6 +1,8 @@
 # The README's main job: one simulated robot drives through the coop_like warehouse
-# (config/worlds/coop_like.yaml) and a recorder writes what it publishes to output/demo/:
-# lidar scans, wheel odometry, people detections and the ground-truth trajectory.
+# (config/worlds/coop_like.yaml); its lidar odometry and pose graph map it (output/demo/map/:
+# keyframes.tum, graph.g2o, map.pcd) and a recorder writes what is published to output/demo/:
+# lidar scans, wheel odometry, people detections, the ground-truth trajectory, the lidar
+# odometry, the optimised poses and the map cloud.
 # Everything stays on this machine (shared memory and UDP on 127.0.0.1).
 dds:
   domain_id: 0            # $SEMMAP_DOMAIN_ID overrides
@@ -8,7 +10,7 @@ dds:
 
 launch:
   run_until_done: [robot1/sim]   # the run ends once the robot has driven its stretch
-  linger_s: 1.0                  # time for the recorder to write the last samples
+  linger_s: 2.0                  # time for odometry, pose graph and recorder to finish the last scans
 
 robots:
   - id: robot1
@@ -20,9 +22,16 @@ robots:
           robot_index: 0
           real_time_factor: 4     # 4x faster than real time
           qos: lossless
-          wait_for_readers: 1     # the recorder, so no scan is lost at start-up
+          wait_for_readers: 2     # the recorder and the odometry, so no scan is lost at start-up
           simulation:
             duration_s: 20        # 200 scans at 10 Hz along the first aisle
+      - name: odometry
+        type: odometry
+        process: own          # its own process: registration does not compete with the simulator's thread
+      - name: pose_graph
+        type: pose_graph
+        params:
+          out_dir: ../output/demo/map
       - name: recorder
         type: recorder
         params:
@@ -32,3 +41,6 @@ robots:
             - {topic: semmap/wheel_odometry}
             - {topic: semmap/people}
             - {topic: semmap/ground_truth}
+            - {topic: semmap/odometry}
+            - {topic: semmap/poses}
+            - {topic: semmap/map_cloud}

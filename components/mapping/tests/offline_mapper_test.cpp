@@ -23,7 +23,7 @@ SimulatedRun simulate_coop(double duration_s) {
       sim::build_world(sim::read_world(std::string(SEMMAP_SOURCE_DIR) + "/config/worlds/coop_like.yaml"));
   sim::SimulationOptions options;
   options.duration_s = duration_s;
-  options.lidar.azimuth_step_deg = 0.4;
+  options.lidar.azimuth_step_deg = 1.0;  // 5,760 points per scan: keeps the test quick
   sim::Simulation simulation(world, options);
   SimulatedRun run;
   for (std::size_t i = 0; i < simulation.step_count(); ++i) {
