@@ -1,4 +1,4 @@
-// The offline `semmap register` and `semmap optimize` tools, run as processes: their JSON output,
+// The offline `semmap register`, `semmap optimize` and `semmap map` tools, run as processes: their JSON output,
 // their accuracy on inputs with a known answer, and exit code 2 with the file named for bad input.
 #include <signal.h>
 #include <sys/wait.h>
@@ -25,6 +25,7 @@
 #include "semmap/core/g2o.hpp"
 #include "semmap/core/pcd.hpp"
 #include "semmap/core/synthetic_scans.hpp"
+#include "semmap/core/tum.hpp"
 
 namespace semmap::testing {
 namespace {
@@ -458,6 +459,59 @@ TEST(OfflineToolsSharedData, OptimisesIntelToTheSeSyncOptimum) {
   // SE-Sync's published certified optimum for intel: f* = 5.235e1.
   EXPECT_NEAR(j.at("final_se_sync").get<double>(), 52.35, 52.35 * 1e-3);
   EXPECT_EQ(read_g2o(dir + "/intel.g2o").vertices.size(), 1728u);
+  fs::remove_all(dir);
+}
+
+// semmap map over the synthetic room: every output is written, one pose per scan, and the
+// trajectory follows the known motion (a 2 cm bound: the room's walls are exact ray casts).
+TEST(OfflineToolsMap, MapsTheSyntheticRoomAndWritesEveryOutput) {
+  const std::string dir = make_temp_dir("map_room");
+  ASSERT_EQ(run_semmap({"synth-scans", "--out", dir + "/scans", "--count", "20"}, dir).exit_code, 0);
+  const ToolRun run = run_semmap({"map", "--scans", dir + "/scans", "--out", dir + "/map"}, dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.err.find("100% (20 of 20 scans)"), std::string::npos) << run.err;
+  for (const char* name : {"trajectory.tum", "keyframes.tum", "odometry.tum", "graph.g2o", "map.pcd", "map.png"}) {
+    EXPECT_TRUE(fs::exists(dir + "/map/" + name)) << name;
+  }
+  const Trajectory estimate = read_tum(dir + "/map/trajectory.tum");
+  const Trajectory truth = read_tum(dir + "/scans/ground_truth.tum");
+  ASSERT_EQ(estimate.size(), 20u);
+  ASSERT_EQ(truth.size(), 20u);
+  // Map frame = first scan: compare T_first_i of both.
+  for (std::size_t i = 0; i < 20; ++i) {
+    const Eigen::Isometry3d want = truth[0].T_frame_body.inverse() * truth[i].T_frame_body;
+    EXPECT_LT((estimate[i].T_frame_body.translation() - want.translation()).norm(), 0.02) << "scan " << i;
+  }
+  EXPECT_EQ(read_g2o(dir + "/map/graph.g2o").vertices.size(), read_tum(dir + "/map/keyframes.tum").size());
+  EXPECT_GT(read_pcd(dir + "/map/map.pcd").size(), 100u);
+  fs::remove_all(dir);
+}
+
+TEST(OfflineToolsMap, BadInputIsNamedAndExitsTwo) {
+  const std::string dir = make_temp_dir("map_bad");
+  fs::create_directories(dir + "/empty");
+  ToolRun run = run_semmap({"map", "--scans", dir + "/empty", "--out", dir + "/out"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find(dir + "/empty: no .pcd or .ply scans in the directory"), std::string::npos) << run.err;
+
+  ASSERT_EQ(run_semmap({"synth-scans", "--out", dir + "/scans", "--count", "3"}, dir).exit_code, 0);
+  write_file(dir + "/two.tum", "1.0 0 0 0 0 0 0 1\n2.0 0 0 0 0 0 0 1\n");
+  run = run_semmap({"map", "--scans", dir + "/scans", "--odometry", dir + "/two.tum", "--out", dir + "/out"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find(dir + "/two.tum: 2 poses for 3 scans"), std::string::npos) << run.err;
+
+  write_file(dir + "/scans/000001.pcd", "# not a PCD\nVERSION 0.7\n");
+  run = run_semmap({"map", "--scans", dir + "/scans", "--out", dir + "/out"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find(dir + "/scans/000001.pcd"), std::string::npos) << run.err;
+
+  run = run_semmap({"map", "--out", dir + "/out"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("give exactly one of --scans DIR, --carmen LOG or --kitti DIR"), std::string::npos) << run.err;
+  run = run_semmap({"map", "--carmen", dir + "/missing.log", "--out", dir + "/out"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find(dir + "/missing.log"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(dir + "/out")) << "nothing is written for rejected input";
   fs::remove_all(dir);
 }
 
