@@ -7,5 +7,5 @@ semmap_add_library(mapping
   PRIVATE_LIBS opencv_core opencv_imgcodecs opencv_imgproc)
 target_include_directories(semmap_mapping SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
-semmap_add_test(mapping_tests SOURCES tests/offline_mapper_test.cpp tests/trajectory_metrics_test.cpp
+semmap_add_test(mapping_tests SOURCES tests/offline_mapper_test.cpp tests/trajectory_metrics_test.cpp tests/scan_sources_test.cpp
   LIBS semmap::mapping semmap::sim TIMEOUT 300)

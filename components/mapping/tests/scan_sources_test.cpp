@@ -1,0 +1,86 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "semmap/core/io_error.hpp"
+#include "semmap/core/kitti.hpp"
+#include "semmap/core/pcd.hpp"
+#include "semmap/mapping/scan_sources.hpp"
+
+namespace semmap::mapping {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string fresh_dir(const std::string& tag) {
+  const std::string dir = (fs::temp_directory_path() / ("semmap_sources_" + tag + "_" + std::to_string(::getpid()))).string();
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+PointCloud two_points() {
+  PointCloud c;
+  c.points = {{1.f, 2.f, 3.f}, {4.f, 5.f, 6.f}};
+  return c;
+}
+
+TEST(ScanSources, KittiDirectoryReadsStampsFromTimesTxtAndRejectsAShortOne) {
+  const std::string dir = fresh_dir("kitti");
+  fs::create_directories(dir + "/velodyne");
+  write_kitti_bin(dir + "/velodyne/000000.bin", two_points());
+  write_kitti_bin(dir + "/velodyne/000001.bin", two_points());
+  std::ofstream(dir + "/times.txt") << "0.000000e+00\n1.035500e-01\n";
+  auto source = open_kitti(dir);
+  ASSERT_EQ(source->size(), 2u);
+  EXPECT_FALSE(source->planar());
+  const ScanInput second = source->read(1);
+  EXPECT_EQ(second.scan.stamp_ns, 103'550'000);
+  EXPECT_EQ(second.scan.size(), 2u);
+  EXPECT_FALSE(second.wheel_T_odom_sensor.has_value());
+  std::ofstream(dir + "/times.txt") << "0.0\nfast\n";
+  try {
+    open_kitti(dir);
+    FAIL() << "expected a ParseError";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(std::string(e.what()), dir + "/times.txt:2: not a time in seconds: 'fast'");
+  }
+  fs::remove_all(dir);
+}
+
+TEST(ScanSources, CarmenScanBecomesAPlanarCloudWithoutNoReturns) {
+  LaserScan2D scan;
+  scan.stamp_s = 12.5;
+  scan.angle_min_rad = -M_PI / 2;
+  scan.angle_increment_rad = M_PI / 2;
+  scan.ranges_m = {1.0f, 2.0f, 81.9f};  // right, ahead, a no-return to the left
+  const PointCloud cloud = carmen_scan_cloud(scan, 50.0);
+  ASSERT_EQ(cloud.size(), 2u);
+  EXPECT_NEAR(cloud.points[0].x(), 0.0, 1e-6);
+  EXPECT_NEAR(cloud.points[0].y(), -1.0, 1e-6);
+  EXPECT_NEAR(cloud.points[1].x(), 2.0, 1e-6);
+  EXPECT_EQ(cloud.points[1].z(), 0.0f);
+  EXPECT_EQ(cloud.stamp_ns, 12'500'000'000);
+}
+
+TEST(ScanSources, ScanDirectoryPairsScansWithOdometryLines) {
+  const std::string dir = fresh_dir("pcd");
+  write_pcd(dir + "/b.pcd", two_points());
+  write_pcd(dir + "/a.pcd", two_points());
+  std::ofstream(dir + "/odom.tum") << "1.5 0 0 0 0 0 0 1\n1.6 0.1 0 0 0 0 0 1\n";
+  auto source = open_scan_directory(dir, dir + "/odom.tum", 10.0);
+  ASSERT_EQ(source->size(), 2u);
+  const ScanInput second = source->read(1);  // b.pcd: name order
+  EXPECT_EQ(second.scan.stamp_ns, 1'600'000'000);
+  ASSERT_TRUE(second.wheel_T_odom_sensor.has_value());
+  EXPECT_NEAR(second.wheel_T_odom_sensor->translation().x(), 0.1, 1e-12);
+  auto by_rate = open_scan_directory(dir, "", 4.0);
+  EXPECT_EQ(by_rate->read(1).scan.stamp_ns, 250'000'000);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace semmap::mapping
