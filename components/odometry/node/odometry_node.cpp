@@ -12,8 +12,8 @@
 #include <map>
 #include <mutex>
 
-#include "odometry_params.hpp"
 #include "semmap/core/format.hpp"
+#include "semmap/odometry/odometry_params.hpp"
 #include "semmap/runtime/convert.hpp"
 #include "semmap/runtime/reader.hpp"
 #include "semmap/runtime/work_queue.hpp"

@@ -18,6 +18,7 @@
 #include "semmap/core/pcd.hpp"
 #include "semmap/core/tum.hpp"
 #include "semmap/pose_graph/keyframe_graph.hpp"
+#include "semmap/pose_graph/keyframe_graph_params.hpp"
 #include "semmap/runtime/convert.hpp"
 #include "semmap/runtime/reader.hpp"
 #include "semmap/runtime/work_queue.hpp"
@@ -30,17 +31,7 @@ namespace {
 class PoseGraphNode : public runtime::Component {
  public:
   void configure(const config::Node& params) override {
-    auto& lc = options_.loop_closure;
-    lc.enabled = params.optional("loop_closure", lc.enabled);
-    lc.search_radius_m = params.optional("search_radius_m", lc.search_radius_m);
-    lc.min_keyframe_separation = params.optional("min_keyframe_separation", lc.min_keyframe_separation);
-    lc.max_candidates = params.optional("max_candidates", lc.max_candidates);
-    lc.min_overlap = params.optional("min_overlap", lc.min_overlap);
-    lc.max_correction_m = params.optional("max_correction_m", lc.max_correction_m);
-    options_.planar = params.optional("planar", options_.planar);
-    auto error = options_.Validate();
-    if (error && error->field.rfind("loop_closure.", 0) == 0) error->field = error->field.substr(13);
-    params.check(error);
+    read_keyframe_graph_options(params, options_);
     map_voxel_m_ = params.optional("map_voxel_m", map_voxel_m_);
     params.check(require_non_negative("map_voxel_m", map_voxel_m_));
     map_period_s_ = params.optional("map_period_s", map_period_s_);

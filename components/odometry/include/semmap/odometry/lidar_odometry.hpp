@@ -43,6 +43,11 @@ struct LidarOdometryOptions {
   // Hessian from dominating the pose graph (m, rad).
   double edge_sigma_min_translation_m = 0.02;
   double edge_sigma_min_rotation_rad = 0.002;
+  // Without wheel odometry, also register from standing still and from the prediction turned by
+  // +-20 deg or moved +-0.6 m, keeping the clearly best D2D score: for sparse logs (CARMEN keeps a
+  // scan per ~1 m / 30 deg) where constant velocity is off by a whole scan's motion at every start
+  // and stop. ~9x the registration time; off by default, on in the 2D laser defaults.
+  bool multi_start = false;
 
   std::optional<OptionError> Validate() const;
 };

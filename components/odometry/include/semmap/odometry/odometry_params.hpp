@@ -1,5 +1,6 @@
 #pragma once
-// The odometry component's params (docs/configuration.md, "odometry"), strictly read.
+// The odometry's options as config keys (docs/configuration.md, "odometry"), strictly read: the
+// odometry component's params and the `odometry:` section of `semmap map --params`.
 
 #include "semmap/core/config.hpp"
 #include "semmap/odometry/lidar_odometry.hpp"
@@ -18,6 +19,7 @@ inline void read_odometry_options(const config::Node& params, LidarOdometryOptio
   o.use_prior = params.optional("use_prior", o.use_prior);
   o.prior_sigma_translation_m = params.optional("prior_sigma_translation_m", o.prior_sigma_translation_m);
   o.prior_sigma_rotation_rad = params.optional("prior_sigma_rotation_deg", o.prior_sigma_rotation_rad * 180.0 / M_PI) * M_PI / 180.0;
+  o.multi_start = params.optional("multi_start", o.multi_start);
   auto error = o.Validate();
   if (error && error->field == "keyframe_rotation_rad") error->field = "keyframe_rotation_deg";
   if (error && error->field == "prior_sigma_rotation_rad") error->field = "prior_sigma_rotation_deg";

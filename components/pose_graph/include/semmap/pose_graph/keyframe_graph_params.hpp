@@ -1,0 +1,29 @@
+#pragma once
+// The keyframe graph's options as config keys (docs/configuration.md, "pose_graph"), strictly read:
+// the pose_graph component's params and the `pose_graph:` section of `semmap map --params`.
+
+#include "semmap/core/config.hpp"
+#include "semmap/pose_graph/keyframe_graph.hpp"
+
+namespace semmap::pose_graph {
+
+inline void read_keyframe_graph_options(const config::Node& params, KeyframeGraphOptions& o) {
+  auto& lc = o.loop_closure;
+  lc.enabled = params.optional("loop_closure", lc.enabled);
+  lc.search_radius_m = params.optional("search_radius_m", lc.search_radius_m);
+  lc.min_keyframe_separation = params.optional("min_keyframe_separation", lc.min_keyframe_separation);
+  lc.max_candidates = params.optional("max_candidates", lc.max_candidates);
+  lc.min_overlap = params.optional("min_overlap", lc.min_overlap);
+  lc.overlap_voxel_m = params.optional("overlap_voxel_m", lc.overlap_voxel_m);
+  lc.max_correction_m = params.optional("max_correction_m", lc.max_correction_m);
+  lc.registration.resolutions_m = params.optional_list("loop_resolutions_m", lc.registration.resolutions_m);
+  o.planar = params.optional("planar", o.planar);
+  o.optimizer.huber_delta = params.optional("huber_delta", o.optimizer.huber_delta);
+  auto error = o.Validate();
+  if (error && error->field == "loop_closure.registration.resolutions_m") error->field = "loop_resolutions_m";
+  if (error && error->field.rfind("loop_closure.", 0) == 0) error->field = error->field.substr(13);
+  if (error && error->field.rfind("optimizer.", 0) == 0) error->field = error->field.substr(10);
+  params.check(error);
+}
+
+}  // namespace semmap::pose_graph
