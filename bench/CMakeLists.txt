@@ -32,3 +32,19 @@ add_executable(pose_graph_bench pose_graph_bench.cpp)
 target_link_libraries(pose_graph_bench PRIVATE semmap::pose_graph)
 target_compile_definitions(pose_graph_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 semmap_target_defaults(pose_graph_bench)
+
+# 2D laser mapping (CARMEN logs) beside PCL's 2D ICP scan-to-scan odometry.
+add_executable(laser2d_bench laser2d_bench.cpp)
+target_link_libraries(laser2d_bench PRIVATE semmap::mapping ${PCL_LIBRARIES})
+target_include_directories(laser2d_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(laser2d_bench PRIVATE ${PCL_DEFINITIONS} SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+semmap_target_defaults(laser2d_bench)
+target_compile_options(laser2d_bench PRIVATE -Wno-array-bounds)  # GCC 12 false positive inside PCL's ICP SVD
+
+# Lidar odometry on one core beside PCL's NDT as scan-to-scan odometry, and mapping with and
+# without loop closure, on the simulated warehouses.
+add_executable(mapping_bench mapping_bench.cpp)
+target_link_libraries(mapping_bench PRIVATE semmap::mapping semmap::sim ${PCL_LIBRARIES})
+target_include_directories(mapping_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(mapping_bench PRIVATE ${PCL_DEFINITIONS} SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+semmap_target_defaults(mapping_bench)

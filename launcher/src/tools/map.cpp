@@ -11,8 +11,7 @@
 #include "semmap/mapping/map_render.hpp"
 #include "semmap/mapping/offline_mapper.hpp"
 #include "semmap/mapping/scan_sources.hpp"
-#include "semmap/odometry/odometry_params.hpp"
-#include "semmap/pose_graph/keyframe_graph_params.hpp"
+#include "semmap/mapping/mapping_params.hpp"
 #include "tool.hpp"
 
 namespace semmap::tools {
@@ -24,17 +23,6 @@ struct MapArgs {
   double carmen_max_range_m = 50.0;
   bool no_loop_closure = false;
 };
-
-// --params FILE: `odometry:` and `pose_graph:` take the keys of those components' params
-// (docs/configuration.md), over the defaults for the input; `map_voxel_m` the map cloud's voxel.
-void read_params(const std::string& path, mapping::MappingOptions& options) {
-  const config::Node root = config::Node::load_file(path);
-  if (auto odometry = root.optional_child("odometry")) odometry::read_odometry_options(*odometry, options.odometry);
-  if (auto graph = root.optional_child("pose_graph")) pose_graph::read_keyframe_graph_options(*graph, options.graph);
-  options.map_voxel_m = root.optional("map_voxel_m", options.map_voxel_m);
-  root.check(require_non_negative("map_voxel_m", options.map_voxel_m));
-  root.check_all_keys_used();
-}
 
 int map(const MapArgs& args) {
   const int inputs = !args.scans_dir.empty() + !args.carmen_log.empty() + !args.kitti_dir.empty();
@@ -52,7 +40,7 @@ int map(const MapArgs& args) {
   if (!args.kitti_dir.empty()) source = mapping::open_kitti(args.kitti_dir);
 
   mapping::MappingOptions options = source->planar() ? mapping::planar_laser_defaults() : mapping::MappingOptions{};
-  if (!args.params_file.empty()) read_params(args.params_file, options);
+  if (!args.params_file.empty()) mapping::read_mapping_params(args.params_file, options);
   if (args.no_loop_closure) options.graph.loop_closure.enabled = false;
   std::cerr << "semmap map: " << source->description() << (source->planar() ? " (2D: SE(2) registration and graph)" : "")
             << (args.no_loop_closure ? ", loop closure off" : "") << "\n";
