@@ -28,11 +28,11 @@ MappingOptions planar_laser_defaults() {
   o.odometry.local_map_keyframes = 10;
   // The motion prior is constant velocity per scan; CARMEN logs keep a scan every ~1 m or ~30 deg
   // (intel: 3.4 s apart, the constant-velocity guess off by > 30 deg / 1 m at 5 % of the scans), so
-  // a tight prior (0.1 m, 0.02 rad) held the odometry at a wrong prediction. Weak prior; the
-  // planar odometry also tries seeds around standing still and the prediction (lidar_odometry.cpp).
+  // a tight prior (0.1 m, 0.02 rad) held the odometry at a wrong prediction. Weak prior, and a
+  // correlative search around the prediction before D2D (correlative_2d.hpp).
   o.odometry.prior_sigma_translation_m = 0.3;
   o.odometry.prior_sigma_rotation_rad = 0.2;
-  o.odometry.multi_start = true;
+  o.odometry.correlative_2d = true;
   o.graph.planar = true;
   o.graph.loop_closure.registration.planar = true;
   o.graph.loop_closure.registration.min_points_per_cell = 3;

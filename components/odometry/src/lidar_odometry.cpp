@@ -9,13 +9,6 @@
 namespace semmap::odometry {
 namespace {
 
-// Yaw offset of the extra planar seeds (rad): ~ the registration's basin, half a CARMEN scan's turn.
-constexpr double kPlanarYawSeedRad = 0.35;
-// ... and of the seeds moved along the sensor's heading (m).
-constexpr double kPlanarForwardSeedM = 0.6;
-// ... and the factor by which another seed's D2D score must exceed the prediction's (unitless).
-constexpr double kPlanarSeedMargin = 1.3;
-
 double rotation_angle_rad(const Eigen::Isometry3d& T) { return Eigen::AngleAxisd(T.linear()).angle(); }
 
 Eigen::Isometry3d orthonormalised(const Eigen::Isometry3d& T) {
@@ -58,6 +51,10 @@ std::optional<OptionError> LidarOdometryOptions::Validate() const {
   if (auto e = require_positive("prior_sigma_rotation_rad", prior_sigma_rotation_rad)) return e;
   if (auto e = require_positive("edge_sigma_min_translation_m", edge_sigma_min_translation_m)) return e;
   if (auto e = require_positive("edge_sigma_min_rotation_rad", edge_sigma_min_rotation_rad)) return e;
+  if (auto e = correlative.Validate()) {
+    e->field = "correlative." + e->field;
+    return e;
+  }
   return std::nullopt;
 }
 
@@ -117,44 +114,13 @@ OdometryStep LidarOdometry::process(const PointCloud& scan_sensor,
       p.covariance.diagonal().tail<3>().setConstant(options_.prior_sigma_rotation_rad * options_.prior_sigma_rotation_rad);
       return p;
     };
-    result = register_d2d(scan_grids, map_grids_, predicted, options_.registration, prior_at(predicted));
-    if (options_.multi_start && !wheel_T_odom_sensor) {
-      // A 2D laser without wheel odometry: constant velocity is wrong whenever the robot starts or
-      // stops turning or driving, by a whole scan's motion (CARMEN logs keep a scan every ~1 m or
-      // ~30 deg), which is outside the registration's basin. Also start from standing still and from
-      // the prediction turned by +-kPlanarYawSeedRad, and keep the best D2D score (same grids, so
-      // the scores compare).
-      std::vector<Eigen::Isometry3d> seeds;
-      const auto turned = [](const Eigen::Isometry3d& T, double yaw) {
-        Eigen::Isometry3d out = T;
-        out.linear() = T.linear() * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-        return out;
-      };
-      const Eigen::Isometry3d still = *T_odom_last_;
-      if (!predicted.isApprox(still, 1e-9)) seeds.push_back(still);
-      for (const double yaw : {kPlanarYawSeedRad, -kPlanarYawSeedRad}) {
-        seeds.push_back(turned(predicted, yaw));
-        if (!predicted.isApprox(still, 1e-9)) seeds.push_back(turned(still, yaw));
-      }
-      for (const double ahead : {kPlanarForwardSeedM, -kPlanarForwardSeedM}) {
-        Eigen::Isometry3d seed = still;
-        seed.translation() += still.linear() * Eigen::Vector3d(ahead, 0.0, 0.0);
-        seeds.push_back(seed);
-        seed = predicted;
-        seed.translation() += predicted.linear() * Eigen::Vector3d(ahead, 0.0, 0.0);
-        seeds.push_back(seed);
-      }
-      // Another seed has to beat the prediction's score clearly: in a corridor standing still
-      // scores about as well as driving on.
-      double best_score = result.score * kPlanarSeedMargin;
-      for (const Eigen::Isometry3d& seed : seeds) {
-        RegistrationResult r = register_d2d(scan_grids, map_grids_, seed, options_.registration, prior_at(seed));
-        if (r.pairs > 0 && r.T_target_source.matrix().allFinite() && (result.pairs == 0 || r.score > best_score)) {
-          best_score = r.score;
-          result = std::move(r);
-        }
-      }
+    // The prior sits at D2D's initial guess: the prediction, or the correlative search's answer.
+    Eigen::Isometry3d initial = predicted;
+    if (options_.correlative_2d && options_.registration.planar && !wheel_T_odom_sensor) {
+      const CorrelativeResult match = correlative_match_2d(scan, map_raster_, predicted);
+      if (match.found) initial = match.T_map_scan;
     }
+    result = register_d2d(scan_grids, map_grids_, initial, options_.registration, prior_at(initial));
   }
   step.converged = result.converged;
   step.iterations = result.iterations;
@@ -204,6 +170,7 @@ void LidarOdometry::rebuild_local_map() {
   for (const auto& cloud : local_keyframes_odom_) append(map, cloud);
   map_grids_.clear();
   for (const auto& go : grid_options_) map_grids_.emplace_back(map, go);
+  if (options_.correlative_2d && options_.registration.planar) map_raster_ = LikelihoodGrid2D(map, options_.correlative);
 }
 
 }  // namespace semmap::odometry

@@ -16,6 +16,7 @@
 
 #include "semmap/core/keyframe.hpp"
 #include "semmap/core/options.hpp"
+#include "semmap/registration/correlative_2d.hpp"
 #include "semmap/registration/d2d_registration.hpp"
 
 namespace semmap::odometry {
@@ -43,11 +44,13 @@ struct LidarOdometryOptions {
   // Hessian from dominating the pose graph (m, rad).
   double edge_sigma_min_translation_m = 0.02;
   double edge_sigma_min_rotation_rad = 0.002;
-  // Without wheel odometry, also register from standing still and from the prediction turned by
-  // +-20 deg or moved +-0.6 m, keeping the clearly best D2D score: for sparse logs (CARMEN keeps a
-  // scan per ~1 m / 30 deg) where constant velocity is off by a whole scan's motion at every start
-  // and stop. ~9x the registration time; off by default, on in the 2D laser defaults.
-  bool multi_start = false;
+  // Without wheel odometry and in planar mode: find the scan's pose in a blurred raster of the
+  // local map by exhaustive search around the prediction (correlative scan matching, Olson 2009),
+  // then refine with D2D from there: for sparse logs (CARMEN keeps a scan per ~1 m / 30 deg) whose
+  // constant-velocity guess is off by a whole scan's motion at every start and stop, outside
+  // D2D's basin. ~20 ms per 180-beam scan; off by default, on in the 2D laser defaults.
+  bool correlative_2d = false;
+  CorrelativeOptions correlative;
 
   std::optional<OptionError> Validate() const;
 };
@@ -88,6 +91,7 @@ class LidarOdometry {
   std::vector<NdtGridOptions> grid_options_;
   std::deque<PointCloud> local_keyframes_odom_;  // the local map's keyframes, odometry frame
   std::vector<NdtGrid> map_grids_;               // one per resolution
+  LikelihoodGrid2D map_raster_;                  // correlative_2d only
   std::optional<Eigen::Isometry3d> T_odom_last_;      // previous scan
   std::optional<Eigen::Isometry3d> T_odom_before_;    // the one before (constant velocity)
   std::optional<Eigen::Isometry3d> wheel_last_;       // wheel pose at the previous scan

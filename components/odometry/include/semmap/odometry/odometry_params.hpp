@@ -19,7 +19,10 @@ inline void read_odometry_options(const config::Node& params, LidarOdometryOptio
   o.use_prior = params.optional("use_prior", o.use_prior);
   o.prior_sigma_translation_m = params.optional("prior_sigma_translation_m", o.prior_sigma_translation_m);
   o.prior_sigma_rotation_rad = params.optional("prior_sigma_rotation_deg", o.prior_sigma_rotation_rad * 180.0 / M_PI) * M_PI / 180.0;
-  o.multi_start = params.optional("multi_start", o.multi_start);
+  o.correlative_2d = params.optional("correlative_2d", o.correlative_2d);
+  o.correlative.window_xy_m = params.optional("correlative_window_m", o.correlative.window_xy_m);
+  o.correlative.sigma_m = params.optional("correlative_sigma_m", o.correlative.sigma_m);
+  o.correlative.window_yaw_rad = params.optional("correlative_window_deg", o.correlative.window_yaw_rad * 180.0 / M_PI) * M_PI / 180.0;
   auto error = o.Validate();
   if (error && error->field == "keyframe_rotation_rad") error->field = "keyframe_rotation_deg";
   if (error && error->field == "prior_sigma_rotation_rad") error->field = "prior_sigma_rotation_deg";

@@ -1,0 +1,80 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "semmap/registration/correlative_2d.hpp"
+#include "semmap/registration/d2d_registration.hpp"
+
+namespace semmap {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Eigen::Isometry3d planar_T(double x, double y, double yaw) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(x, y, 0);
+  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return T;
+}
+
+// An asymmetric room with a few walls inside, as a 2D laser sees it (z = 0).
+PointCloud room(unsigned seed, int points_per_metre) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  PointCloud cloud;
+  auto wall = [&](Eigen::Vector2d a, Eigen::Vector2d b) {
+    const int n = static_cast<int>((b - a).norm() * points_per_metre);
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector2d p = a + (b - a) * u(rng);
+      cloud.points.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), 0.f);
+    }
+  };
+  wall({-8, -5}, {9, -5});
+  wall({9, -5}, {9, 4});
+  wall({9, 4}, {-8, 6});
+  wall({-8, 6}, {-8, -5});
+  wall({-3, -1}, {2, -1});
+  wall({2, -1}, {2, 3});
+  wall({5, 1}, {7, 3});
+  return cloud;
+}
+
+double yaw_of(const Eigen::Isometry3d& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
+
+TEST(Correlative2D, FindsAPoseAWholeScanOffTheGuessAndD2DRefinesIt) {
+  const PointCloud map = room(1, 200);
+  const Eigen::Isometry3d T_true = planar_T(1.2, -0.7, 40.0 * kPi / 180.0);
+  PointCloud scan;
+  for (const auto& p : room(2, 20).points) scan.points.push_back((T_true.inverse().cast<float>() * p));
+  const LikelihoodGrid2D raster(map, CorrelativeOptions{});
+  const CorrelativeResult match = correlative_match_2d(scan, raster, Eigen::Isometry3d::Identity());
+  ASSERT_TRUE(match.found);
+  // Within one search step (0.1 m, 1 deg) of the truth.
+  EXPECT_LT((match.T_map_scan.translation() - T_true.translation()).norm(), 0.15);
+  EXPECT_LT(std::abs(yaw_of(match.T_map_scan) - yaw_of(T_true)), 1.5 * kPi / 180.0);
+  EXPECT_GT(match.score, 0.5);
+
+  RegistrationOptions planar;
+  planar.planar = true;
+  planar.min_points_per_cell = 3;
+  const RegistrationResult from_match = register_d2d(scan, map, match.T_map_scan, planar);
+  EXPECT_LT((from_match.T_target_source.translation() - T_true.translation()).norm(), 0.03);
+  EXPECT_LT(std::abs(yaw_of(from_match.T_target_source) - yaw_of(T_true)), 0.3 * kPi / 180.0);
+}
+
+TEST(Correlative2D, EmptyInputsAndBadOptions) {
+  const LikelihoodGrid2D empty_map(PointCloud{}, CorrelativeOptions{});
+  EXPECT_TRUE(empty_map.empty());
+  EXPECT_FALSE(correlative_match_2d(room(3, 10), empty_map, Eigen::Isometry3d::Identity()).found);
+  const LikelihoodGrid2D map(room(3, 50), CorrelativeOptions{});
+  EXPECT_FALSE(correlative_match_2d(PointCloud{}, map, Eigen::Isometry3d::Identity()).found);
+  CorrelativeOptions bad;
+  bad.cell_m = 0.0;
+  ASSERT_TRUE(bad.Validate());
+  EXPECT_EQ(bad.Validate()->field, "cell_m");
+  EXPECT_THROW(LikelihoodGrid2D(room(3, 10), bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace semmap
