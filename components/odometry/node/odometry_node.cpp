@@ -104,14 +104,10 @@ class OdometryNode : public runtime::Component {
       const OdometryStep step = odometry_->process(*scan, wheel_pose_at(scan->stamp_ns));
       last_ms_ = step.time_ms;
       ++processed_;
-      msg::Odometry odometry;
-      odometry.robot_id(robot);
-      odometry.header().stamp_ns(step.stamp_ns);
-      odometry.header().frame_id("odom");
-      odometry.child_frame_id("sensor");
-      odometry.pose(runtime::to_msg(step.T_odom_sensor));
-      odometry.covariance(runtime::to_msg(step.covariance.allFinite() ? step.covariance : Covariance6(Covariance6::Identity())));
-      odometry_writer_->write(odometry);
+      // A scan that could not be registered has infinite covariance; DDS readers get a finite
+      // "unknown" (1 m, 1 rad) rather than inf.
+      const Covariance6 covariance = step.covariance.allFinite() ? step.covariance : Covariance6(Covariance6::Identity());
+      odometry_writer_->write(runtime::to_odometry_msg(robot, step.stamp_ns, "odom", "sensor", step.T_odom_sensor, covariance));
       counters_.samples_out++;
       if (!step.registered && processed_ > 1 && !step.keyframe) {
         context_->logger.warn("scan " + std::to_string(scan->seq) + " not registered (" + step.message +

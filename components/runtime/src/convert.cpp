@@ -99,6 +99,19 @@ Trajectory from_msg(const msg::Trajectory& in) {
   return trajectory;
 }
 
+msg::Odometry to_odometry_msg(const std::string& robot_id, std::int64_t stamp_ns, const std::string& frame_id,
+                              const std::string& child_frame_id, const Eigen::Isometry3d& T_frame_child,
+                              const Covariance6& covariance) {
+  msg::Odometry out;
+  out.robot_id(robot_id);
+  out.header().stamp_ns(stamp_ns);
+  out.header().frame_id(frame_id);
+  out.child_frame_id(child_frame_id);
+  out.pose(to_msg(T_frame_child));
+  out.covariance(to_msg(covariance));
+  return out;
+}
+
 void to_msg(const Keyframe& keyframe, const std::string& robot_id, msg::Keyframe& out) {
   out.robot_id(robot_id);
   out.header().stamp_ns(keyframe.stamp_ns);

@@ -90,13 +90,8 @@ class SimNode : public runtime::Component {
       next += period;
       const RobotFrame frame = std::move(simulation_->step(i).front());
       runtime::to_msg(frame.scan, robot, scan_msg);
-      msg::Odometry odometry;
-      odometry.robot_id(robot);
-      odometry.header().stamp_ns(frame.stamp_ns);
-      odometry.header().frame_id("odom");
-      odometry.child_frame_id("sensor");
-      odometry.pose(runtime::to_msg(frame.T_odom_sensor));
-      odometry.covariance(runtime::to_msg(Covariance6(Covariance6::Identity() * 1e-4)));
+      const msg::Odometry odometry = runtime::to_odometry_msg(robot, frame.stamp_ns, "odom", "sensor", frame.T_odom_sensor,
+                                                              Covariance6(Covariance6::Identity() * 1e-4));
       msg::PeopleDetections people;
       people.robot_id(robot);
       people.header().stamp_ns(frame.stamp_ns);

@@ -25,9 +25,13 @@ struct LidarOdometryOptions {
   // The scan-to-map registration (planar for 2D lasers). Eigenvalue floor 0.01, not the pairwise
   // default 0.05: the local map's cells hold many points, so thin cells are real surfaces, and on
   // the simulated warehouses 0.05 let the odometry drift ~5x more (docs/methods/mapping.md).
+  // Coarse levels converge fully (factor 1, not 10): with loose coarse levels the 0.5 m level
+  // locked onto its cell grid along an aisle and the odometry stood still for 10 m of driving
+  // (16 x 360-beam scans, simulated Coop warehouse).
   RegistrationOptions registration = [] {
     RegistrationOptions r;
     r.min_eigenvalue_ratio = 0.01;
+    r.coarse_tolerance_factor = 1.0;
     return r;
   }();
   double min_range_m = 0.5;              // m, closer returns are the robot itself

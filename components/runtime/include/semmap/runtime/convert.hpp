@@ -6,6 +6,7 @@
 
 #include <semmap/msg/Common.h>
 #include <semmap/msg/Keyframe.h>
+#include <semmap/msg/Odometry.h>
 #include <semmap/msg/PointCloud.h>
 #include <semmap/msg/Trajectory.h>
 
@@ -28,6 +29,11 @@ PointCloud from_msg(const msg::PointCloud& cloud);
 msg::Trajectory to_msg(const Trajectory& trajectory, const std::string& robot_id, const std::string& frame_id,
                        std::int64_t stamp_ns);
 Trajectory from_msg(const msg::Trajectory& trajectory);
+
+// A pose estimate T_frame_child at one instant (wheel or lidar odometry).
+msg::Odometry to_odometry_msg(const std::string& robot_id, std::int64_t stamp_ns, const std::string& frame_id,
+                              const std::string& child_frame_id, const Eigen::Isometry3d& T_frame_child,
+                              const Covariance6& covariance);
 
 // header.frame_id is "odom": the keyframe's pose is the odometry's T_odom_sensor.
 void to_msg(const Keyframe& keyframe, const std::string& robot_id, msg::Keyframe& out);
