@@ -28,6 +28,8 @@ robots:
       - name: odometry
         type: odometry
         process: own          # its own process: registration does not compete with the simulator's thread
+        params:
+          wait_for_keyframe_readers: 2   # the pose graph and the recorder: keyframes are not kept for late joiners
       - name: pose_graph
         type: pose_graph
         params:

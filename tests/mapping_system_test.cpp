@@ -35,6 +35,7 @@ TEST(MappingSystem, OdometryAndPoseGraphMapTheSimulatorsScans) {
              "          simulation: {duration_s: 20, lidar: {azimuth_step_deg: 0.4}}\n"
              "      - type: odometry\n"
              "        process: own\n"
+             "        params: {wait_for_keyframe_readers: 2}\n"
              "      - type: pose_graph\n"
              "        params: {out_dir: " + dir + "/graph, map_period_s: 2}\n"
              "      - type: recorder\n"

@@ -9,6 +9,8 @@
 #include <semmap/msg/PointCloudPubSubTypes.h>
 
 #include <atomic>
+#include <deque>
+#include <thread>
 #include <map>
 #include <mutex>
 
@@ -30,6 +32,8 @@ class OdometryNode : public runtime::Component {
     use_wheel_odometry_ = params.optional("use_wheel_odometry", use_wheel_odometry_);
     queue_capacity_ = params.optional("queue_capacity", queue_capacity_);
     params.check(require_in_range("queue_capacity", queue_capacity_, 1, 100000));
+    wait_for_keyframe_readers_ = params.optional("wait_for_keyframe_readers", wait_for_keyframe_readers_);
+    params.check(require_in_range("wait_for_keyframe_readers", wait_for_keyframe_readers_, 0, 1000));
     wheel_wait_ms_ = params.optional("wheel_wait_ms", wheel_wait_ms_);
     params.check(require_in_range("wheel_wait_ms", wheel_wait_ms_, 0, 10000));
   }
@@ -99,7 +103,6 @@ class OdometryNode : public runtime::Component {
 
   void run() {
     const std::string& robot = context_->robot_id;
-    msg::Keyframe keyframe_msg;
     while (auto scan = scans_->pop()) {
       const OdometryStep step = odometry_->process(*scan, wheel_pose_at(scan->stamp_ns));
       last_ms_ = step.time_ms;
@@ -113,22 +116,47 @@ class OdometryNode : public runtime::Component {
         context_->logger.warn("scan " + std::to_string(scan->seq) + " not registered (" + step.message +
                               "); kept the motion prediction");
       }
-      if (step.keyframe) {
-        runtime::to_msg(*step.keyframe, robot, keyframe_msg);
-        if (!keyframe_writer_->write(keyframe_msg)) {
-          report_failure("could not publish keyframe " + std::to_string(step.keyframe->id) + " (pose graph not keeping up)");
-          return;
-        }
-        ++keyframes_;
-        counters_.samples_out++;
+      if (step.keyframe) pending_.push_back(std::move(*step.keyframe));
+      if (!publish_pending_keyframes()) return;
+    }
+    // The scans have ended: give a late pose graph a last chance to match before giving up.
+    if (!pending_.empty()) {
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+      while (!pending_.empty() && std::chrono::steady_clock::now() < deadline) {
+        if (!publish_pending_keyframes()) return;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      if (!pending_.empty()) {
+        context_->logger.warn(std::to_string(pending_.size()) + " keyframe(s) never published: fewer than " +
+                              std::to_string(wait_for_keyframe_readers_) + " keyframe reader(s) matched");
       }
     }
+  }
+
+  // Keyframes are held until wait_for_keyframe_readers readers have matched (keyframes are not
+  // kept for late joiners), then published in order. False after a failed write.
+  bool publish_pending_keyframes() {
+    if (keyframe_writer_->matched_readers() < wait_for_keyframe_readers_) return true;
+    msg::Keyframe keyframe_msg;
+    while (!pending_.empty()) {
+      runtime::to_msg(pending_.front(), context_->robot_id, keyframe_msg);
+      if (!keyframe_writer_->write(keyframe_msg)) {
+        report_failure("could not publish keyframe " + std::to_string(pending_.front().id) + " (pose graph not keeping up)");
+        return false;
+      }
+      pending_.pop_front();
+      ++keyframes_;
+      counters_.samples_out++;
+    }
+    return true;
   }
 
   LidarOdometryOptions options_;
   bool use_wheel_odometry_ = true;
   int queue_capacity_ = 20;
   int wheel_wait_ms_ = 50;
+  int wait_for_keyframe_readers_ = 0;
+  std::deque<Keyframe> pending_;  // worker thread only
   runtime::ComponentContext* context_ = nullptr;
   std::unique_ptr<LidarOdometry> odometry_;
   std::unique_ptr<runtime::WorkQueue<PointCloud>> scans_;

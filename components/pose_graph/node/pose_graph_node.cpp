@@ -75,10 +75,15 @@ class PoseGraphNode : public runtime::Component {
     auto next_map = std::chrono::steady_clock::now();
     bool map_stale = false;
     while (auto keyframe = keyframes_.pop()) {
-      if (keyframe->id != graph_->nodes().size()) {
-        report_failure("keyframe " + std::to_string(keyframe->id) + " arrived, expected " +
-                       std::to_string(graph_->nodes().size()) + " (a keyframe was lost or the odometry restarted)");
+      const std::uint64_t expected = graph_->nodes().empty() ? 0 : graph_->nodes().back().keyframe.id + 1;
+      if (!graph_->nodes().empty() && keyframe->id < expected) {
+        report_failure("keyframe " + std::to_string(keyframe->id) + " arrived after keyframe " +
+                       std::to_string(expected - 1) + " (the odometry restarted; restart the pose graph with it)");
         return;
+      }
+      if (keyframe->id != expected) {
+        context_->logger.warn("keyframes " + std::to_string(expected) + " to " + std::to_string(keyframe->id - 1) +
+                              " never arrived; bridging the gap with the odometry poses");
       }
       const KeyframeGraphUpdate update = graph_->add(std::move(*keyframe));
       ++added_;

@@ -111,9 +111,9 @@ Eigen::Isometry3d KeyframeGraph::T_map_odom() const {
 }
 
 KeyframeGraphUpdate KeyframeGraph::add(Keyframe keyframe) {
-  if (keyframe.id != nodes_.size()) {
-    throw std::invalid_argument("pose graph: keyframe " + std::to_string(keyframe.id) + " arrived, expected " +
-                                std::to_string(nodes_.size()));
+  if (!nodes_.empty() && keyframe.id <= nodes_.back().keyframe.id) {
+    throw std::invalid_argument("pose graph: keyframe " + std::to_string(keyframe.id) + " arrived after keyframe " +
+                                std::to_string(nodes_.back().keyframe.id) + " (ids must increase)");
   }
   KeyframeGraphUpdate update;
   Node node;

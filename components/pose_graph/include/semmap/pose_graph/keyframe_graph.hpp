@@ -101,7 +101,9 @@ class KeyframeGraph {
   // Throws std::invalid_argument naming the field when options.Validate() fails.
   explicit KeyframeGraph(const KeyframeGraphOptions& options);
 
-  // Keyframes must come in id order from 0 (the odometry's). Throws std::invalid_argument otherwise.
+  // Keyframes must come with increasing ids (the odometry's count from 0); a gap (a keyframe that
+  // never arrived) is bridged by the odometry poses of the two around it, with the later one's
+  // covariance. Throws std::invalid_argument for an id that does not increase.
   KeyframeGraphUpdate add(Keyframe keyframe);
 
   const std::vector<Node>& nodes() const { return nodes_; }
