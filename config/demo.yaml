@@ -29,7 +29,7 @@ robots:
         type: odometry
         process: own          # its own process: registration does not compete with the simulator's thread
         params:
-          wait_for_keyframe_readers: 2   # the pose graph and the recorder: keyframes are not kept for late joiners
+          wait_for_keyframe_readers: 1   # the pose graph: keyframes are not kept for late joiners
       - name: pose_graph
         type: pose_graph
         params:

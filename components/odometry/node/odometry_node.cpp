@@ -121,7 +121,7 @@ class OdometryNode : public runtime::Component {
     }
     // The scans have ended: give a late pose graph a last chance to match before giving up.
     if (!pending_.empty()) {
-      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);  // within the launcher's 5 s stop
       while (!pending_.empty() && std::chrono::steady_clock::now() < deadline) {
         if (!publish_pending_keyframes()) return;
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
