@@ -46,9 +46,18 @@ TEST(MappingSystem, OdometryAndPoseGraphMapTheSimulatorsScans) {
   LaunchedProcess launcher({launcher_path(), dir + "/launch.yaml"}, unique_domain_id(), dir + "/launch.log");
   ASSERT_EQ(launcher.wait(150s), 0) << launcher.log();
 
-  // 201 scans (0 to 20 s) at 20 scans/s, every one registered and published at scan rate.
+  // 201 scans (0 to 20 s) at 20 scans/s, every one registered and published at scan rate. The
+  // odometry stream is VOLATILE: the recorder's reader can match the odometry writer a few scans
+  // after the scans began (a CI run lost 4 to discovery order), so the recording is a tail of the
+  // stream that ends at the last scan, and the node itself says it processed all 201.
+  EXPECT_NE(launcher.log().find("robot1/odometry: stopped (201 scans"), std::string::npos) << launcher.log();
   const Trajectory odometry = read_tum(dir + "/out/robot1/odometry.tum");
-  EXPECT_EQ(odometry.size(), 201u) << launcher.log();
+  EXPECT_GE(odometry.size(), 180u) << launcher.log();
+  EXPECT_LE(odometry.size(), 201u);
+  ASSERT_FALSE(odometry.empty());
+  const Trajectory truth = read_tum(dir + "/out/robot1/ground_truth.tum");
+  ASSERT_FALSE(truth.empty());
+  EXPECT_EQ(odometry.back().stamp_ns, truth.back().stamp_ns) << "the last scan's odometry was recorded";
   // Keyframes about every metre of the ~19 m driven; the pose graph's last poses hold them all.
   const Trajectory keyframes = read_tum(dir + "/out/robot1/keyframes.tum");
   EXPECT_GE(keyframes.size(), 15u);
@@ -58,7 +67,6 @@ TEST(MappingSystem, OdometryAndPoseGraphMapTheSimulatorsScans) {
   EXPECT_FALSE(csv_rows(dir + "/out/robot1/map_cloud/index.csv").empty());
 
   // The optimised keyframe poses follow the truth (map frame = first sensor pose; ATE aligns).
-  const Trajectory truth = read_tum(dir + "/out/robot1/ground_truth.tum");
   const mapping::AbsoluteError ate = mapping::absolute_trajectory_error(poses, truth);
   EXPECT_EQ(ate.translation_m.count, poses.size());
   EXPECT_LT(ate.translation_m.rmse, 0.2) << "ATE of the pose graph's keyframes";
