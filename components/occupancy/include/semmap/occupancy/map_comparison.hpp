@@ -1,0 +1,23 @@
+#pragma once
+// How well a 2D map agrees with a reference map (the simulator's true map), cell by cell: each
+// cell the estimate knows (free or occupied) is compared with the reference cell under its centre.
+
+#include <cstddef>
+
+#include "semmap/core/occupancy_grid.hpp"
+
+namespace semmap::occupancy {
+
+struct MapAgreement {
+  std::size_t compared = 0;          // known in both
+  std::size_t agree = 0;
+  std::size_t free_as_occupied = 0;  // estimate occupied, reference free
+  std::size_t occupied_as_free = 0;  // estimate free, reference occupied
+  std::size_t unknown_in_reference = 0;  // known in the estimate, unknown (or outside) in the reference
+  double accuracy() const { return compared ? static_cast<double>(agree) / static_cast<double>(compared) : 0.0; }
+};
+
+// Both grids in the same frame. Occupied means a value >= 65 (map_server's occupied_thresh).
+MapAgreement compare_maps(const OccupancyGrid& estimate, const OccupancyGrid& reference);
+
+}  // namespace semmap::occupancy
