@@ -33,52 +33,6 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kPi = 3.14159265358979323846;
 
-struct ToolRun {
-  int exit_code = 999;  // or -signal, or 999 on timeout
-  std::string out;      // stdout
-  std::string err;      // stderr
-};
-
-// Runs build/bin/semmap with `args`, stdout and stderr captured separately (the JSON is on stdout).
-ToolRun run_semmap(const std::vector<std::string>& args, const std::string& dir,
-                   std::chrono::seconds timeout = std::chrono::seconds(120)) {
-  std::vector<std::string> argv_s = {std::string(SEMMAP_BINARY_DIR) + "/bin/semmap"};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  const std::string out_path = dir + "/tool.stdout", err_path = dir + "/tool.stderr";
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int out = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (out < 0 || err < 0) _exit(127);
-    dup2(out, STDOUT_FILENO);
-    dup2(err, STDERR_FILENO);
-    std::vector<char*> argv;
-    for (auto& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  ToolRun run;
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  int status = 0;
-  for (;;) {
-    const pid_t done = waitpid(pid, &status, WNOHANG);
-    if (done == pid) {
-      run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-      break;
-    }
-    if (std::chrono::steady_clock::now() > deadline) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  run.out = read_file(out_path);
-  run.err = read_file(err_path);
-  return run;
-}
-
 double rotation_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a.transpose() * b).angle() * 180.0 / kPi;
 }

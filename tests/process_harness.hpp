@@ -41,6 +41,16 @@ class LaunchedProcess {
   std::string log_path_;
 };
 
+// One run of build/bin/semmap (an offline tool), stdout and stderr captured apart (the JSON is on
+// stdout). exit_code: the exit status, -signal, or 999 on timeout (then it is killed).
+struct ToolRun {
+  int exit_code = 999;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+ToolRun run_semmap(const std::vector<std::string>& args, const std::string& dir,
+                   std::chrono::seconds timeout = std::chrono::seconds(120));
+
 // Polls `predicate` every 20 ms until it holds or `timeout` passes.
 bool eventually(const std::function<bool()>& predicate, std::chrono::milliseconds timeout);
 

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
       semmap::tools::add_map(app),
       semmap::tools::add_register(app),
       semmap::tools::add_optimize(app),
+      semmap::tools::add_occupancy(app),
   };
   try {
     app.parse(argc, argv);

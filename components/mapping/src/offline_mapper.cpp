@@ -84,7 +84,10 @@ MappingResult OfflineMapper::finish() const {
     result.scan_poses.push_back({s.stamp_ns, nodes[s.keyframe].T_map_sensor * s.T_keyframe_sensor});
     result.odometry_poses.push_back({s.stamp_ns, s.T_odom_sensor});
   }
-  for (const auto& node : nodes) result.keyframe_poses.push_back({node.keyframe.stamp_ns, node.T_map_sensor});
+  for (const auto& node : nodes) {
+    result.keyframe_poses.push_back({node.keyframe.stamp_ns, node.T_map_sensor});
+    result.keyframe_clouds.push_back(node.keyframe.cloud);
+  }
   if (!nodes.empty()) {
     result.graph = graph_.to_pose_graph();
     result.map = graph_.map_cloud(options_.map_voxel_m);

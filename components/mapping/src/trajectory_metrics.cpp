@@ -74,6 +74,32 @@ AbsoluteError absolute_trajectory_error(const Trajectory& estimate, const Trajec
   return out;
 }
 
+Eigen::Isometry3d planar_alignment(const Trajectory& estimate, const Trajectory& reference, std::int64_t tolerance_ns) {
+  const auto pairs = associate(estimate, reference, tolerance_ns);
+  if (pairs.size() < 2) {
+    throw std::invalid_argument("planar alignment needs at least 2 poses with matching stamps (found " +
+                                std::to_string(pairs.size()) + ")");
+  }
+  Eigen::Vector3d mean_est = Eigen::Vector3d::Zero(), mean_ref = Eigen::Vector3d::Zero();
+  for (const auto& [e, r] : pairs) {
+    mean_est += estimate[e].T_frame_body.translation();
+    mean_ref += reference[r].T_frame_body.translation();
+  }
+  mean_est /= static_cast<double>(pairs.size());
+  mean_ref /= static_cast<double>(pairs.size());
+  double sin_sum = 0.0, cos_sum = 0.0;  // the 2D Procrustes rotation from the centred positions
+  for (const auto& [e, r] : pairs) {
+    const Eigen::Vector3d a = estimate[e].T_frame_body.translation() - mean_est;
+    const Eigen::Vector3d b = reference[r].T_frame_body.translation() - mean_ref;
+    sin_sum += a.x() * b.y() - a.y() * b.x();
+    cos_sum += a.x() * b.x() + a.y() * b.y();
+  }
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(std::atan2(sin_sum, cos_sum), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = mean_ref - T.linear() * mean_est;
+  return T;
+}
+
 RelativeError relative_pose_error(const Trajectory& estimate, const Trajectory& reference, double delta_m,
                                   std::int64_t tolerance_ns) {
   const auto pairs = associate(estimate, reference, tolerance_ns);

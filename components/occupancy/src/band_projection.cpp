@@ -20,7 +20,7 @@ std::optional<OptionError> BandProjectionOptions::Validate() const {
   return std::nullopt;
 }
 
-OccupancyGrid project_band(const VoxelOccupancyMap& map, const std::optional<GroundPlane>& ground,
+OccupancyGrid project_band(const VoxelOccupancyMap& map, const std::optional<Floor>& ground,
                            const BandProjectionOptions& options) {
   if (auto e = options.Validate()) throw std::invalid_argument("occupancy: " + e->field + ": " + e->rule);
   OccupancyGrid grid;
@@ -45,7 +45,7 @@ OccupancyGrid project_band(const VoxelOccupancyMap& map, const std::optional<Gro
         const double floor_z = ground->floor_z_m(centre.x(), centre.y());
         // Heights are measured along the floor's normal; for a floor within a few degrees of level
         // that is the vertical distance divided by normal_up.z().
-        const double scale = ground->normal_up.z();
+        const double scale = ground->plane.normal_up.z();
         const auto first_above = [&](double h_m) {
           return static_cast<int>(std::floor((floor_z + h_m / scale - z0) / res - 0.5)) + 1;
         };

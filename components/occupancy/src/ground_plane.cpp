@@ -1,5 +1,6 @@
 #include "semmap/occupancy/ground_plane.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -16,6 +17,9 @@ std::optional<OptionError> GroundOptions::Validate() const {
   if (auto e = require_in_range("iterations", iterations, 1, 1000000)) return e;
   if (auto e = require_positive("max_candidates", max_candidates)) return e;
   if (auto e = require_positive("min_inliers", min_inliers)) return e;
+  if (auto e = require_non_negative("tile_m", tile_m)) return e;
+  if (auto e = require_positive("tile_band_m", tile_band_m)) return e;
+  if (auto e = require_positive("min_tile_points", min_tile_points)) return e;
   return std::nullopt;
 }
 
@@ -67,6 +71,87 @@ std::optional<GroundPlane> estimate_ground_plane(const std::vector<Eigen::Vector
   if (n.z() < 0) n = -n;
   if (n.z() < cos_max_tilt) n = best.normal_up;  // a degenerate inlier set: keep the RANSAC plane
   return GroundPlane{n, -n.dot(mean), inliers.size()};
+}
+
+double Floor::floor_z_m(double x_m, double y_m) const {
+  double z = plane.floor_z_m(x_m, y_m);
+  if (tile_m <= 0 || width == 0 || height == 0) return z;
+  // Bilinear between tile centres, clamped at the outer centres.
+  const double u = std::clamp((x_m - origin_m.x()) / tile_m - 0.5, 0.0, static_cast<double>(width - 1));
+  const double v = std::clamp((y_m - origin_m.y()) / tile_m - 0.5, 0.0, static_cast<double>(height - 1));
+  const int i = std::min(static_cast<int>(u), width - 2 < 0 ? 0 : width - 2);
+  const int j = std::min(static_cast<int>(v), height - 2 < 0 ? 0 : height - 2);
+  const int i1 = std::min(i + 1, width - 1), j1 = std::min(j + 1, height - 1);
+  const double fu = u - i, fv = v - j;
+  const auto at = [&](int a, int b) { return static_cast<double>(correction_m[static_cast<std::size_t>(b) * width + a]); };
+  z += (1 - fv) * ((1 - fu) * at(i, j) + fu * at(i1, j)) + fv * ((1 - fu) * at(i, j1) + fu * at(i1, j1));
+  return z;
+}
+
+std::optional<Floor> estimate_floor(const std::vector<Eigen::Vector3d>& candidates_map_m, const GroundOptions& options) {
+  const auto plane = estimate_ground_plane(candidates_map_m, options);
+  if (!plane) return std::nullopt;
+  Floor floor = Floor::of_plane(*plane);
+  if (options.tile_m <= 0) return floor;
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = Eigen::Vector2d::Constant(-INFINITY);
+  for (const auto& p : candidates_map_m) {
+    lo = lo.cwiseMin(p.head<2>());
+    hi = hi.cwiseMax(p.head<2>());
+  }
+  floor.tile_m = options.tile_m;
+  floor.origin_m = lo;
+  floor.width = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / options.tile_m)));
+  floor.height = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / options.tile_m)));
+  const std::size_t tiles = static_cast<std::size_t>(floor.width) * static_cast<std::size_t>(floor.height);
+  std::vector<std::vector<float>> offsets(tiles);
+  for (const auto& p : candidates_map_m) {
+    const double dz = p.z() - plane->floor_z_m(p.x(), p.y());
+    if (std::abs(dz) > options.tile_band_m) continue;
+    const int i = std::min(floor.width - 1, static_cast<int>((p.x() - lo.x()) / options.tile_m));
+    const int j = std::min(floor.height - 1, static_cast<int>((p.y() - lo.y()) / options.tile_m));
+    offsets[static_cast<std::size_t>(j) * floor.width + i].push_back(static_cast<float>(dz));
+  }
+  floor.correction_m.assign(tiles, 0.0f);
+  std::vector<bool> known(tiles, false);
+  std::size_t known_count = 0;
+  for (std::size_t t = 0; t < tiles; ++t) {
+    auto& o = offsets[t];
+    if (o.size() < options.min_tile_points) continue;
+    std::nth_element(o.begin(), o.begin() + static_cast<std::ptrdiff_t>(o.size() / 2), o.end());
+    floor.correction_m[t] = o[o.size() / 2];
+    known[t] = true;
+    ++known_count;
+  }
+  // Tiles without a floor of their own take the mean of known neighbours, ring by ring.
+  while (known_count > 0 && known_count < tiles) {
+    std::vector<bool> next = known;
+    for (int j = 0; j < floor.height; ++j) {
+      for (int i = 0; i < floor.width; ++i) {
+        const std::size_t t = static_cast<std::size_t>(j) * floor.width + i;
+        if (known[t]) continue;
+        double sum = 0;
+        int n = 0;
+        for (int dj = -1; dj <= 1; ++dj) {
+          for (int di = -1; di <= 1; ++di) {
+            const int a = i + di, b = j + dj;
+            if (a < 0 || b < 0 || a >= floor.width || b >= floor.height) continue;
+            const std::size_t u = static_cast<std::size_t>(b) * floor.width + a;
+            if (known[u]) {
+              sum += floor.correction_m[u];
+              ++n;
+            }
+          }
+        }
+        if (n > 0) {
+          floor.correction_m[t] = static_cast<float>(sum / n);
+          next[t] = true;
+          ++known_count;
+        }
+      }
+    }
+    known = std::move(next);
+  }
+  return floor;
 }
 
 }  // namespace semmap::occupancy

@@ -87,10 +87,14 @@ Bounds3 OccupancyMapper::reach(const Held& k) const {
     double floor_lo = std::numeric_limits<double>::infinity(), floor_hi = -floor_lo;
     for (double x : {lo.x(), hi.x()}) {
       for (double y : {lo.y(), hi.y()}) {
-        floor_lo = std::min(floor_lo, ground_->floor_z_m(x, y));
-        floor_hi = std::max(floor_hi, ground_->floor_z_m(x, y));
+        floor_lo = std::min(floor_lo, ground_->plane.floor_z_m(x, y));
+        floor_hi = std::max(floor_hi, ground_->plane.floor_z_m(x, y));
       }
     }
+    float bend = 0.0f;  // the tiles' largest correction
+    for (float c : ground_->correction_m) bend = std::max(bend, std::abs(c));
+    floor_lo -= bend;
+    floor_hi += bend;
     // Two voxels under the floor so that the floor's own hits land in the grid.
     b.min_m.z() = floor_lo - 2 * options_.resolution_m;
     b.max_m.z() = std::max(floor_hi + options_.max_height_m, origin.z() + options_.resolution_m);
@@ -119,7 +123,8 @@ void OccupancyMapper::rebuild(OccupancyUpdate& update, double extra_margin_m) {
   ground_.reset();
   const Held& first = keyframes_.begin()->second;
   if (!planar_ && options_.sensor_height_m) {
-    ground_ = GroundPlane::horizontal((first.T_map_sensor * first.cloud.sensor_origin).z() - *options_.sensor_height_m);
+    ground_ = Floor::of_plane(
+        GroundPlane::horizontal((first.T_map_sensor * first.cloud.sensor_origin).z() - *options_.sensor_height_m));
   } else if (!planar_) {
     std::vector<Eigen::Vector3d> candidates;
     for (const auto& [stamp, k] : keyframes_) {
@@ -130,7 +135,7 @@ void OccupancyMapper::rebuild(OccupancyUpdate& update, double extra_margin_m) {
         if (q.z() < origin.z() - options_.ground.min_below_sensor_m) candidates.push_back(q);
       }
     }
-    ground_ = estimate_ground_plane(candidates, options_.ground);
+    ground_ = estimate_floor(candidates, options_.ground);
     if (!ground_) {
       throw std::runtime_error("occupancy: no floor found among the " + std::to_string(candidates.size()) +
                                " points below the sensors (a near-level plane with at least " +

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 #include "semmap/core/format.hpp"
@@ -20,6 +21,8 @@ std::pair<double, double> voxel_span(double min_m, double max_m, double resoluti
 }
 
 }  // namespace
+
+void VoxelOccupancyMap::FreeDeleter::operator()(Voxel* p) const { std::free(p); }
 
 std::optional<OptionError> SensorModelOptions::Validate() const {
   if (!(p_hit > 0.5 && p_hit < 1.0)) return OptionError{"p_hit", "must be in (0.5, 1) (got " + format_number(p_hit) + ")"};
@@ -77,13 +80,13 @@ VoxelOccupancyMap::VoxelOccupancyMap(const Bounds3& bounds, double resolution_m,
   l_miss_ = logit(model.p_miss);
   l_min_ = logit(model.p_clamp_min);
   l_max_ = logit(model.p_clamp_max);
-  log_odds_.assign(static_cast<std::size_t>(size_.x()) * size_.y() * size_.z(), 0.0f);
-  scan_stamp_.assign(log_odds_.size(), 0);
+  voxel_count_ = static_cast<std::size_t>(size_.x()) * size_.y() * size_.z();
+  voxels_.reset(static_cast<Voxel*>(std::calloc(voxel_count_, sizeof(Voxel))));  // all-zero bytes: 0.0f, never observed
+  if (!voxels_) throw MapTooLarge("occupancy: could not allocate " + format_bytes(needed) + " for the voxel map", needed);
 }
 
 void VoxelOccupancyMap::clear() {
-  std::fill(log_odds_.begin(), log_odds_.end(), 0.0f);
-  std::fill(scan_stamp_.begin(), scan_stamp_.end(), 0);
+  std::fill(voxels_.get(), voxels_.get() + voxel_count_, Voxel{0.0f, 0});
   scan_ = 0;
 }
 
@@ -95,7 +98,9 @@ std::optional<Eigen::Vector3i> VoxelOccupancyMap::voxel_at(const Eigen::Vector3d
   return Eigen::Vector3i(static_cast<int>(g.x()), static_cast<int>(g.y()), static_cast<int>(g.z()));
 }
 
-double VoxelOccupancyMap::probability(std::size_t i) const { return 1.0 / (1.0 + std::exp(-static_cast<double>(log_odds_[i]))); }
+double VoxelOccupancyMap::probability(std::size_t i) const {
+  return 1.0 / (1.0 + std::exp(-static_cast<double>(voxels_[i].log_odds)));
+}
 
 ScanInsertStats VoxelOccupancyMap::insert_scan(const PointCloud& cloud_sensor, const Eigen::Isometry3d& T_map_sensor) {
   ScanInsertStats stats;
@@ -111,7 +116,7 @@ ScanInsertStats VoxelOccupancyMap::insert_scan(const PointCloud& cloud_sensor, c
                                 format_number(origin_m_.z() + size_.z() * resolution_m_) + "] m");
   }
   if (++scan_ == 0) {  // 2^32 scans later: restart the stamps rather than confuse scans
-    std::replace_if(scan_stamp_.begin(), scan_stamp_.end(), [](std::uint32_t s) { return s != 0; }, 1u);
+    for (std::size_t i = 0; i < voxel_count_; ++i) voxels_[i].scan = voxels_[i].scan != 0 ? 1u : 0u;
     scan_ = 2;
   }
   const Eigen::Vector3d o = (origin_map - origin_m_) / resolution_m_;  // grid units
@@ -140,10 +145,10 @@ ScanInsertStats VoxelOccupancyMap::insert_scan(const PointCloud& cloud_sensor, c
     }
     if (reach >= 1.0) {
       const Eigen::Vector3i v = end.cast<int>();  // end is inside: non-negative, so truncation floors
-      const std::size_t i = index(v);
-      if (scan_stamp_[i] != scan_) {
-        log_odds_[i] = std::min(l_max_, log_odds_[i] + l_hit_);
-        scan_stamp_[i] = scan_;
+      Voxel& voxel = voxels_[index(v)];
+      if (voxel.scan != scan_) {
+        voxel.log_odds = std::min(l_max_, voxel.log_odds + l_hit_);
+        voxel.scan = scan_;
         ++stats.voxels_hit;
       }
       ++stats.hits;
@@ -187,10 +192,10 @@ void VoxelOccupancyMap::trace_misses(const Eigen::Vector3d& from, const Eigen::V
   int left = remaining.sum();
   while (true) {
     if (left == 0 && skip_last) return;
-    const auto u = static_cast<std::size_t>(i);
-    if (scan_stamp_[u] != scan_) {
-      log_odds_[u] = std::max(l_min_, log_odds_[u] + l_miss_);
-      scan_stamp_[u] = scan_;
+    Voxel& voxel = voxels_[static_cast<std::size_t>(i)];
+    if (voxel.scan != scan_) {
+      voxel.log_odds = std::max(l_min_, voxel.log_odds + l_miss_);
+      voxel.scan = scan_;
       ++stats.voxels_missed;
     }
     if (left == 0) return;

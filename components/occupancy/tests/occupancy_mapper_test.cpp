@@ -168,12 +168,13 @@ TEST(OccupancyMapper, TreatsA2DLaserAsOneLayerWithoutAFloor) {
   EXPECT_EQ(mapper.voxels()->size().z(), 1);
   const OccupancyGrid grid = mapper.grid();
   const auto value_at = [&](double x, double y) {
-    const Eigen::Vector2i c = *grid.cell_at_m({x, y});
-    return grid.at(c.x(), c.y());
+    const auto c = grid.cell_at_m({x, y});
+    return c ? grid.at(c->x(), c->y()) : std::int8_t{-2};  // -2: outside the grid
   };
   EXPECT_EQ(value_at(0.0, 3.0), OccupancyGrid::kOccupied);
   EXPECT_EQ(value_at(0.0, 1.5), OccupancyGrid::kFree);
-  EXPECT_EQ(value_at(0.0, -1.5), OccupancyGrid::kUnknown);
+  EXPECT_EQ(value_at(0.0, -0.5), OccupancyGrid::kUnknown);  // behind the scanner, inside the 1 m margin
+  EXPECT_EQ(value_at(0.0, -1.5), -2);
 }
 
 TEST(OccupancyMapper, RefusesAMapTooLargeForItsMemoryLimit) {

@@ -15,6 +15,7 @@
 #include "semmap/core/cloud_filters.hpp"
 #include "semmap/core/format.hpp"
 #include "semmap/core/g2o.hpp"
+#include "semmap/core/map_keyframes.hpp"
 #include "semmap/core/pcd.hpp"
 #include "semmap/core/tum.hpp"
 #include "semmap/pose_graph/keyframe_graph.hpp"
@@ -130,10 +131,12 @@ class PoseGraphNode : public runtime::Component {
 
   void write_outputs() {
     std::filesystem::create_directories(out_dir_);
-    write_tum(out_dir_ + "/keyframes.tum", keyframe_poses());
+    MapKeyframes keyframes{keyframe_poses(), {}};
+    for (const auto& node : graph_->nodes()) keyframes.clouds.push_back(node.keyframe.cloud);
+    write_map_keyframes(out_dir_, keyframes);
     write_g2o(out_dir_ + "/graph.g2o", graph_->to_pose_graph());
     write_pcd(out_dir_ + "/map.pcd", graph_->map_cloud(map_voxel_m_));
-    context_->logger.info("wrote keyframes.tum, graph.g2o and map.pcd to " + out_dir_);
+    context_->logger.info("wrote keyframes.tum, keyframes/, graph.g2o and map.pcd to " + out_dir_);
   }
 
   KeyframeGraphOptions options_;

@@ -1,11 +1,12 @@
 // semmap map: lidar odometry and the keyframe pose graph over recorded scans, offline.
-// Writes DIR/trajectory.tum (every scan, map frame), keyframes.tum, odometry.tum (lidar odometry
-// alone), graph.g2o, map.pcd and map.png (docs/formats.md, "semmap map output").
+// Writes DIR/trajectory.tum (every scan, map frame), keyframes.tum + keyframes/NNNNNN.pcd (each
+// keyframe's cloud, sensor frame), odometry.tum (lidar odometry alone), graph.g2o, map.pcd and map.png (docs/formats.md, "semmap map output").
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
 #include "semmap/core/g2o.hpp"
+#include "semmap/core/map_keyframes.hpp"
 #include "semmap/core/pcd.hpp"
 #include "semmap/core/tum.hpp"
 #include "semmap/mapping/map_render.hpp"
@@ -61,7 +62,7 @@ int map(const MapArgs& args) {
   std::filesystem::create_directories(args.out_dir);
   const std::string out = args.out_dir + "/";
   write_tum(out + "trajectory.tum", result.scan_poses);
-  write_tum(out + "keyframes.tum", result.keyframe_poses);
+  write_map_keyframes(args.out_dir, {result.keyframe_poses, result.keyframe_clouds});
   write_tum(out + "odometry.tum", result.odometry_poses);
   write_g2o(out + "graph.g2o", result.graph);
   write_pcd(out + "map.pcd", result.map);
@@ -79,7 +80,7 @@ int map(const MapArgs& args) {
               result.loop_closure_attempts.size());
   std::printf("odometry %.1f s (%.1f scans/s), pose graph %.1f s; map %zu points\n", result.odometry_ms_total / 1000.0,
               odometry_rate, result.graph_ms_total / 1000.0, result.map.size());
-  std::printf("wrote trajectory.tum, keyframes.tum, odometry.tum, graph.g2o, map.pcd, map.png to %s\n", args.out_dir.c_str());
+  std::printf("wrote trajectory.tum, keyframes.tum, keyframes/, odometry.tum, graph.g2o, map.pcd, map.png to %s\n", args.out_dir.c_str());
   return 0;
 }
 

@@ -21,5 +21,6 @@ Tool add_simulate(CLI::App& app);
 Tool add_map(CLI::App& app);
 Tool add_register(CLI::App& app);
 Tool add_optimize(CLI::App& app);
+Tool add_occupancy(CLI::App& app);
 
 }  // namespace semmap::tools

@@ -32,6 +32,7 @@ struct MappingResult {
   Trajectory scan_poses;
   Trajectory odometry_poses;  // T_odom_sensor of every scan, lidar odometry only
   Trajectory keyframe_poses;  // T_map_sensor of every keyframe, optimised
+  std::vector<PointCloud> keyframe_clouds;  // every keyframe's cloud, sensor frame (for occupancy)
   PoseGraph graph;
   PointCloud map;             // map frame
   std::vector<pose_graph::LoopClosureAttempt> loop_closure_attempts;

@@ -30,6 +30,12 @@ struct AbsoluteError {
 AbsoluteError absolute_trajectory_error(const Trajectory& estimate, const Trajectory& reference,
                                         std::int64_t tolerance_ns = 1'000'000);
 
+// The rigid transform T_reference_estimate that turns about z only (yaw) and shifts, fitted to
+// the positions by least squares: for maps whose z axis is already vertical, where a full 3D fit
+// over a near-planar route would tilt them. Throws std::invalid_argument with fewer than 2 poses.
+Eigen::Isometry3d planar_alignment(const Trajectory& estimate, const Trajectory& reference,
+                                   std::int64_t tolerance_ns = 1'000'000);
+
 struct RelativeError {
   ErrorStats translation_m;
   ErrorStats rotation_deg;

@@ -32,7 +32,7 @@ struct BandProjectionOptions {
 
 // The 2D grid has the voxel map's x-y geometry (same origin, resolution and cell boundaries).
 // Without a ground plane (planar data: a 2D laser in one plane) every z layer counts.
-OccupancyGrid project_band(const VoxelOccupancyMap& map, const std::optional<GroundPlane>& ground,
+OccupancyGrid project_band(const VoxelOccupancyMap& map, const std::optional<Floor>& ground,
                            const BandProjectionOptions& options);
 
 }  // namespace semmap::occupancy

@@ -1,7 +1,9 @@
 #pragma once
-// The floor as a plane in the map frame, estimated from the data: RANSAC over points well below
+// The floor in the map frame, estimated from the data: a plane by RANSAC over points well below
 // their sensor (the floor is the largest near-horizontal surface there in a warehouse), refined by
-// least squares over its inliers. Heights above the floor measure the navigation band.
+// least squares over its inliers; then a height correction per tile, so that a floor that bends
+// (a ramp, or a map whose odometry drifted a few centimetres in height) is followed. Heights above
+// the floor measure the navigation band.
 
 #include <cstddef>
 #include <cstdint>
@@ -35,14 +37,36 @@ struct GroundOptions {
   int iterations = 300;
   std::size_t max_candidates = 50000;  // a random subset of the candidates beyond this many
   std::size_t min_inliers = 200;       // fewer: no floor found
+  double tile_m = 5.0;                 // edge of a floor-correction tile (0: the plane alone)
+  double tile_band_m = 0.25;           // points this close to the plane count for their tile
+  std::size_t min_tile_points = 30;    // fewer: the tile takes its neighbours' correction
   std::uint32_t seed = 1;              // RANSAC's draws are repeatable
 
   std::optional<OptionError> Validate() const;
+};
+
+// The plane plus per-tile corrections, bilinear between tile centres.
+struct Floor {
+  GroundPlane plane;
+  double tile_m = 0.0;                     // 0: no tiles
+  Eigen::Vector2d origin_m = Eigen::Vector2d::Zero();  // corner of tile (0, 0)
+  int width = 0, height = 0;               // tiles
+  std::vector<float> correction_m;         // per tile, along z, row-major
+
+  double floor_z_m(double x_m, double y_m) const;
+  double height_m(const Eigen::Vector3d& p_map_m) const {
+    return (p_map_m.z() - floor_z_m(p_map_m.x(), p_map_m.y())) * plane.normal_up.z();
+  }
+  static Floor of_plane(const GroundPlane& plane) { return Floor{plane, 0.0, Eigen::Vector2d::Zero(), 0, 0, {}}; }
 };
 
 // The floor among `candidates_map_m` (map frame; the caller picks points below their sensors), or
 // nullopt when no plane within max_tilt_rad of horizontal has min_inliers.
 std::optional<GroundPlane> estimate_ground_plane(const std::vector<Eigen::Vector3d>& candidates_map_m,
                                                  const GroundOptions& options);
+
+// The plane, then the tile corrections from the same candidates (the median offset of the points
+// within tile_band_m of the plane, per tile; tiles without enough take their neighbours').
+std::optional<Floor> estimate_floor(const std::vector<Eigen::Vector3d>& candidates_map_m, const GroundOptions& options);
 
 }  // namespace semmap::occupancy

@@ -14,7 +14,13 @@ struct MapAgreement {
   std::size_t free_as_occupied = 0;  // estimate occupied, reference free
   std::size_t occupied_as_free = 0;  // estimate free, reference occupied
   std::size_t unknown_in_reference = 0;  // known in the estimate, unknown (or outside) in the reference
+  // Disagreements where the reference has the estimate's label within one estimate cell of the
+  // centre: a wall face on a cell boundary, which sensor noise puts on both sides of it.
+  std::size_t off_by_one_cell = 0;
   double accuracy() const { return compared ? static_cast<double>(agree) / static_cast<double>(compared) : 0.0; }
+  double accuracy_within_one_cell() const {
+    return compared ? static_cast<double>(agree + off_by_one_cell) / static_cast<double>(compared) : 0.0;
+  }
 };
 
 // Both grids in the same frame. Occupied means a value >= 65 (map_server's occupied_thresh).

@@ -27,7 +27,9 @@ struct OccupancyOptions {
   GroundOptions ground;
   // Given: the floor is level, this far below the first keyframe's sensor; otherwise estimated.
   std::optional<double> sensor_height_m;
-  double max_height_m = 6.0;   // the 3D grid reaches this far above the floor; rays above are cut there
+  // The 3D grid reaches this far above the floor; rays above are cut there (they still clear the
+  // band on their way up). A metre over the band: the 3D map is for navigation, map.pcd shows the rest.
+  double max_height_m = 3.0;
   double margin_m = 1.0;       // around the area the keyframes' rays reach
   double grow_margin_m = 10.0; // a grid rebuilt because a keyframe saw beyond it grows this much more
   double max_memory_mb = 4096; // a larger voxel map is refused, with the size it would need
@@ -66,7 +68,7 @@ class OccupancyMapper {
   // The 2D map of the band (empty grid before the first update with keyframes).
   OccupancyGrid grid() const;
   const VoxelOccupancyMap* voxels() const { return map_.get(); }
-  const std::optional<GroundPlane>& ground() const { return ground_; }
+  const std::optional<Floor>& ground() const { return ground_; }
   bool planar() const { return planar_; }
   // Height of the first keyframe's sensor above the floor (nullopt for planar data).
   std::optional<double> sensor_height_m() const;
@@ -87,7 +89,7 @@ class OccupancyMapper {
   OccupancyOptions options_;
   std::map<std::int64_t, Held> keyframes_;  // by stamp
   std::unique_ptr<VoxelOccupancyMap> map_;
-  std::optional<GroundPlane> ground_;
+  std::optional<Floor> ground_;
   bool planar_ = false;
   std::size_t rebuilds_ = 0;
 };

@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -63,7 +64,7 @@ struct ScanInsertStats {
 
 class VoxelOccupancyMap {
  public:
-  static constexpr std::size_t kBytesPerVoxel = sizeof(float) + sizeof(std::uint32_t);
+  static constexpr std::size_t kBytesPerVoxel = 8;  // log-odds and scan stamp, side by side
 
   // The grid covers `bounds` (widened to whole voxels, corners on multiples of resolution_m so
   // that grids of the same resolution line up). Throws std::invalid_argument for a bad model,
@@ -84,7 +85,7 @@ class VoxelOccupancyMap {
   double resolution_m() const { return resolution_m_; }
   const Eigen::Vector3d& origin_m() const { return origin_m_; }
   const Eigen::Vector3i& size() const { return size_; }
-  std::size_t voxel_count() const { return log_odds_.size(); }
+  std::size_t voxel_count() const { return voxel_count_; }
   std::size_t bytes() const { return voxel_count() * kBytesPerVoxel; }
   const SensorModelOptions& model() const { return model_; }
 
@@ -102,8 +103,8 @@ class VoxelOccupancyMap {
     return origin_m_ + (v.cast<double>() + Eigen::Vector3d::Constant(0.5)) * resolution_m_;
   }
 
-  bool observed(std::size_t i) const { return scan_stamp_[i] != 0; }
-  float log_odds(std::size_t i) const { return log_odds_[i]; }
+  bool observed(std::size_t i) const { return voxels_[i].scan != 0; }
+  float log_odds(std::size_t i) const { return voxels_[i].log_odds; }
   double probability(std::size_t i) const;
 
  private:
@@ -114,8 +115,19 @@ class VoxelOccupancyMap {
   Eigen::Vector3i size_;
   SensorModelOptions model_;
   float l_hit_, l_miss_, l_min_, l_max_;
-  std::vector<float> log_odds_;
-  std::vector<std::uint32_t> scan_stamp_;  // the last scan that updated the voxel; 0: never observed
+  // One struct per voxel so that a ray's visit touches one cache line, not two.
+  struct Voxel {
+    float log_odds;
+    std::uint32_t scan;  // the last scan that updated it; 0: never observed
+  };
+  static_assert(sizeof(Voxel) == kBytesPerVoxel);
+  struct FreeDeleter {
+    void operator()(Voxel* p) const;
+  };
+  // calloc'd: the OS hands out zero pages as they are first touched, so the parts of a large grid
+  // that no ray reaches (behind walls, inside racks) cost neither time nor memory.
+  std::unique_ptr<Voxel[], FreeDeleter> voxels_;
+  std::size_t voxel_count_ = 0;
   std::uint32_t scan_ = 0;
   struct RayEnd {
     Eigen::Vector3d end;  // grid units
