@@ -48,3 +48,13 @@ target_link_libraries(mapping_bench PRIVATE semmap::mapping semmap::sim ${PCL_LI
 target_include_directories(mapping_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(mapping_bench PRIVATE ${PCL_DEFINITIONS} SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 semmap_target_defaults(mapping_bench)
+
+# 3D occupancy: VoxelOccupancyMap::insert_scan beside OctoMap's OcTree::insertPointCloud on the same
+# simulated keyframes at the same resolutions, one core.
+find_package(octomap REQUIRED)
+add_executable(occupancy_bench occupancy_bench.cpp)
+target_link_libraries(occupancy_bench PRIVATE semmap::occupancy semmap::sim CLI11::CLI11 ${OCTOMAP_LIBRARIES})
+target_include_directories(occupancy_bench SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_compile_definitions(occupancy_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                   OCTOMAP_VERSION_STRING="${OCTOMAP_VERSION}")
+semmap_target_defaults(occupancy_bench)

@@ -1,8 +1,10 @@
 # The README's main job: one simulated robot drives through the coop_like warehouse
 # (config/worlds/coop_like.yaml); its lidar odometry and pose graph map it (output/demo/map/:
-# keyframes.tum, graph.g2o, map.pcd) and a recorder writes what is published to output/demo/:
-# lidar scans, wheel odometry, people detections, the ground-truth trajectory, the lidar
-# odometry, the optimised poses and the map cloud.
+# keyframes.tum, keyframes/, graph.g2o, map.pcd), the occupancy component raytraces the keyframes
+# into the 2D navigation map (output/demo/occupancy/: occupancy.yaml + .pgm, occupancy.png), and a
+# recorder writes what is published to output/demo/: lidar scans, wheel odometry, people
+# detections, the ground-truth trajectory, the lidar odometry, the optimised poses, the map cloud
+# and the occupancy grid.
 # Everything stays on this machine (shared memory and UDP on 127.0.0.1).
 dds:
   domain_id: 0            # $SEMMAP_DOMAIN_ID overrides
@@ -29,11 +31,15 @@ robots:
         type: odometry
         process: own          # its own process: registration does not compete with the simulator's thread
         params:
-          wait_for_keyframe_readers: 1   # the pose graph: keyframes are not kept for late joiners
+          wait_for_keyframe_readers: 2   # pose graph and occupancy: keyframes are not kept for late joiners
       - name: pose_graph
         type: pose_graph
         params:
           out_dir: ../output/demo/map
+      - name: occupancy
+        type: occupancy
+        params:
+          out_dir: ../output/demo/occupancy
       - name: recorder
         type: recorder
         params:
@@ -46,3 +52,4 @@ robots:
             - {topic: semmap/odometry}
             - {topic: semmap/poses}
             - {topic: semmap/map_cloud}
+            - {topic: semmap/occupancy}

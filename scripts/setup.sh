@@ -8,7 +8,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libpcl-dev libceres-dev libopencv-dev
   libgtest-dev libgmock-dev libyaml-cpp-dev libnanoflann-dev libfftw3-dev
-  libcli11-dev nlohmann-json3-dev zlib1g-dev
+  libcli11-dev nlohmann-json3-dev zlib1g-dev liboctomap-dev
   iproute2 procps
 )
 

@@ -8,6 +8,8 @@
 
 #include "process_harness.hpp"
 #include "semmap/core/g2o.hpp"
+#include "semmap/core/map_keyframes.hpp"
+#include "semmap/core/map_server.hpp"
 #include "semmap/core/pcd.hpp"
 #include "semmap/core/tum.hpp"
 #include "semmap/mapping/trajectory_metrics.hpp"
@@ -35,29 +37,34 @@ TEST(MappingSystem, OdometryAndPoseGraphMapTheSimulatorsScans) {
              "          simulation: {duration_s: 20, lidar: {azimuth_step_deg: 0.4}}\n"
              "      - type: odometry\n"
              "        process: own\n"
-             "        params: {wait_for_keyframe_readers: 2}\n"
+             "        params: {wait_for_keyframe_readers: 3}\n"
              "      - type: pose_graph\n"
              "        params: {out_dir: " + dir + "/graph, map_period_s: 2}\n"
+             "      - type: occupancy\n"
+             "        params: {out_dir: " + dir + "/occupancy, publish_period_s: 0.5}\n"
              "      - type: recorder\n"
              "        params:\n"
              "          out_dir: " + dir + "/out\n"
              "          topics: [{topic: semmap/keyframes, write_clouds: false}, {topic: semmap/odometry},\n"
-             "                   {topic: semmap/poses}, {topic: semmap/map_cloud}, {topic: semmap/ground_truth}]\n");
+             "                   {topic: semmap/poses}, {topic: semmap/map_cloud}, {topic: semmap/ground_truth},\n"
+             "                   {topic: semmap/occupancy}]\n");
   LaunchedProcess launcher({launcher_path(), dir + "/launch.yaml"}, unique_domain_id(), dir + "/launch.log");
   ASSERT_EQ(launcher.wait(150s), 0) << launcher.log();
 
   // 201 scans (0 to 20 s) at 20 scans/s, every one registered and published at scan rate. The
-  // odometry stream is VOLATILE: the recorder's reader can match the odometry writer a few scans
-  // after the scans began (a CI run lost 4 to discovery order), so the recording is a tail of the
-  // stream that ends at the last scan, and the node itself says it processed all 201.
+  // odometry stream is VOLATILE: the recorder's reader matches the odometry writer some scans
+  // after the scans began (discovery order; CI runs lost 4 and 58), so the recording is a gapless
+  // tail of the stream that ends at the last scan, and the node itself says it processed all 201.
   EXPECT_NE(launcher.log().find("robot1/odometry: stopped (201 scans"), std::string::npos) << launcher.log();
   const Trajectory odometry = read_tum(dir + "/out/robot1/odometry.tum");
-  EXPECT_GE(odometry.size(), 180u) << launcher.log();
-  EXPECT_LE(odometry.size(), 201u);
-  ASSERT_FALSE(odometry.empty());
   const Trajectory truth = read_tum(dir + "/out/robot1/ground_truth.tum");
   ASSERT_FALSE(truth.empty());
+  ASSERT_GE(odometry.size(), 50u) << launcher.log();
+  EXPECT_LE(odometry.size(), 201u);
   EXPECT_EQ(odometry.back().stamp_ns, truth.back().stamp_ns) << "the last scan's odometry was recorded";
+  for (std::size_t i = 1; i < odometry.size(); ++i) {
+    EXPECT_EQ(odometry[i].stamp_ns - odometry[i - 1].stamp_ns, 100'000'000) << "a gap after sample " << i - 1;
+  }
   // Keyframes about every metre of the ~19 m driven; the pose graph's last poses hold them all.
   const Trajectory keyframes = read_tum(dir + "/out/robot1/keyframes.tum");
   EXPECT_GE(keyframes.size(), 15u);
@@ -76,6 +83,25 @@ TEST(MappingSystem, OdometryAndPoseGraphMapTheSimulatorsScans) {
   EXPECT_EQ(graph.vertices.size(), keyframes.size());
   EXPECT_GE(graph.edges.size(), keyframes.size() - 1);
   EXPECT_GT(read_pcd(dir + "/graph/map.pcd").size(), 1000u);
+  EXPECT_EQ(read_map_keyframes(dir + "/graph").clouds.size(), keyframes.size());
+
+  // The occupancy component published the grid (map QoS), versions counting up, the last one
+  // over every keyframe; the recorder's copy is the grid the component wrote on stop.
+  const std::vector<std::string> versions = csv_rows(dir + "/out/robot1/occupancy.csv");
+  ASSERT_FALSE(versions.empty()) << launcher.log();
+  EXPECT_NE(versions.back().find("," + std::to_string(keyframes.size()) + ","), std::string::npos) << versions.back();
+  const OccupancyGrid published = read_map_server_yaml(dir + "/out/robot1/occupancy.yaml");
+  const OccupancyGrid written = read_map_server_yaml(dir + "/occupancy/occupancy.yaml");
+  EXPECT_EQ(published.width, written.width);
+  EXPECT_EQ(published.height, written.height);
+  EXPECT_TRUE(published.cells == written.cells);
+  std::size_t occupied = 0, free = 0;
+  for (auto c : published.cells) {
+    occupied += c == OccupancyGrid::kOccupied;
+    free += c == OccupancyGrid::kFree;
+  }
+  EXPECT_GT(occupied, 300u);
+  EXPECT_GT(free, 10000u);
   fs::remove_all(dir);
 }
 

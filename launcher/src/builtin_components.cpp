@@ -2,6 +2,7 @@
 
 #include "odometry_node.hpp"
 #include "player_node.hpp"
+#include "occupancy_node.hpp"
 #include "pose_graph_node.hpp"
 #include "recorder_node.hpp"
 #include "sim_node.hpp"
@@ -15,6 +16,7 @@ runtime::ComponentRegistry builtin_components() {
   sim::register_sim_component(registry);
   odometry::register_odometry_component(registry);
   pose_graph::register_pose_graph_component(registry);
+  occupancy::register_occupancy_component(registry);
   return registry;
 }
 

@@ -210,6 +210,32 @@ TEST(OccupancyGrid, CellAtInvertsCellCentreWithYaw) {
   EXPECT_FALSE(grid.cell_at_m(Eigen::Vector2d(1e300, -1e300)));
 }
 
+TEST(OccupancyGrid, CroppedToKnownKeepsTheKnownCellsWhereTheyWere) {
+  OccupancyGrid grid;
+  grid.width = 20;
+  grid.height = 10;
+  grid.resolution_m = 0.5;
+  grid.origin_x_m = -3;
+  grid.origin_y_m = 1;
+  grid.cells.assign(200, OccupancyGrid::kUnknown);
+  grid.at(5, 4) = OccupancyGrid::kOccupied;
+  grid.at(8, 6) = OccupancyGrid::kFree;
+  const OccupancyGrid cropped = cropped_to_known(grid, 2);
+  EXPECT_EQ(cropped.width, 8);   // x 3..10
+  EXPECT_EQ(cropped.height, 7);  // y 2..8
+  EXPECT_DOUBLE_EQ(cropped.origin_x_m, -3 + 3 * 0.5);
+  EXPECT_DOUBLE_EQ(cropped.origin_y_m, 1 + 2 * 0.5);
+  EXPECT_EQ(cropped.at(2, 2), OccupancyGrid::kOccupied);
+  EXPECT_EQ(cropped.at(5, 4), OccupancyGrid::kFree);
+  EXPECT_EQ(cropped.cell_centre_m(2, 2), grid.cell_centre_m(5, 4));
+  EXPECT_FALSE(cropped.Validate());
+  // Nothing known: the grid as it was. A margin beyond the edge stops at the edge.
+  OccupancyGrid unknown = grid;
+  unknown.cells.assign(200, OccupancyGrid::kUnknown);
+  EXPECT_EQ(cropped_to_known(unknown).width, 20);
+  EXPECT_EQ(cropped_to_known(grid, 100).width, 20);
+}
+
 TEST(OccupancyGrid, ValidateReportsTheFirstInconsistency) {
   OccupancyGrid grid;
   EXPECT_FALSE(grid.Validate());  // empty is consistent

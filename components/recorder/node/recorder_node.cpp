@@ -1,8 +1,10 @@
 // The recorder component: writes what arrives on the named topics to disk, per robot:
-// point clouds as PCD + index.csv, trajectories and keyframe poses as TUM, status as CSV.
+// point clouds as PCD + index.csv, trajectories and keyframe poses as TUM, status as CSV, the
+// occupancy grid as map_server YAML + PGM (the latest) and one CSV line per version.
 #include "recorder_node.hpp"
 
 #include <semmap/msg/KeyframePubSubTypes.h>
+#include <semmap/msg/OccupancyGridPubSubTypes.h>
 #include <semmap/msg/OdometryPubSubTypes.h>
 #include <semmap/msg/PeoplePubSubTypes.h>
 #include <semmap/msg/PointCloudPubSubTypes.h>
@@ -14,6 +16,7 @@
 #include <map>
 #include <mutex>
 
+#include "semmap/core/map_server.hpp"
 #include "semmap/core/tum.hpp"
 #include "semmap/recorder/cloud_log.hpp"
 #include "semmap/recorder/recorder_options.hpp"
@@ -111,6 +114,28 @@ class RecorderNode : public runtime::Component {
               },
               filter, on_error));
           break;
+        case runtime::MessageKind::kOccupancyGrid:
+          grid_readers_.push_back(std::make_unique<runtime::Reader<msg::OccupancyGridPubSubType>>(
+              context.participant, known.spec,
+              [this, name](const msg::OccupancyGrid& m) {
+                const OccupancyGrid grid = runtime::from_msg(m);
+                std::size_t occupied = 0, free = 0;
+                for (auto c : grid.cells) {
+                  occupied += c == OccupancyGrid::kOccupied;
+                  free += c == OccupancyGrid::kFree;
+                }
+                {
+                  std::lock_guard<std::mutex> lock(mutex_);
+                  write_map_server(robot_dir(m.robot_id()) + "/" + name + ".yaml", grid);  // map-like: the latest
+                }
+                text_log(m.robot_id(), name + ".csv", "stamp_ns,version,width,height,keyframes,occupied_cells,free_cells")
+                    .append(std::to_string(m.header().stamp_ns()) + "," + std::to_string(m.version()) + "," +
+                            std::to_string(grid.width) + "," + std::to_string(grid.height) + "," +
+                            std::to_string(m.keyframes()) + "," + std::to_string(occupied) + "," + std::to_string(free));
+                counters_.samples_in++;
+              },
+              filter, on_error));
+          break;
         case runtime::MessageKind::kStatus:
           status_readers_.push_back(std::make_unique<runtime::Reader<msg::StatusPubSubType>>(
               context.participant, known.spec,
@@ -141,6 +166,7 @@ class RecorderNode : public runtime::Component {
     status_readers_.clear();
     odometry_readers_.clear();
     people_readers_.clear();
+    grid_readers_.clear();
     std::lock_guard<std::mutex> lock(mutex_);
     for (auto& [key, log] : cloud_logs_) log->flush();
     if (status_csv_.is_open()) status_csv_.flush();
@@ -196,6 +222,7 @@ class RecorderNode : public runtime::Component {
   std::vector<std::unique_ptr<runtime::Reader<msg::StatusPubSubType>>> status_readers_;
   std::vector<std::unique_ptr<runtime::Reader<msg::OdometryPubSubType>>> odometry_readers_;
   std::vector<std::unique_ptr<runtime::Reader<msg::PeopleDetectionsPubSubType>>> people_readers_;
+  std::vector<std::unique_ptr<runtime::Reader<msg::OccupancyGridPubSubType>>> grid_readers_;
 };
 
 }  // namespace

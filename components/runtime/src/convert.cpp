@@ -132,4 +132,47 @@ Keyframe from_msg(const msg::Keyframe& in) {
   return keyframe;
 }
 
+void to_msg(const OccupancyGrid& grid, const std::string& robot_id, std::int64_t stamp_ns, msg::OccupancyGrid& out) {
+  out.robot_id(robot_id);
+  out.header().stamp_ns(stamp_ns);
+  out.header().frame_id("map");
+  out.resolution_m(grid.resolution_m);
+  out.width(static_cast<std::uint32_t>(grid.width));
+  out.height(static_cast<std::uint32_t>(grid.height));
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();
+  origin.translation() = Eigen::Vector3d(grid.origin_x_m, grid.origin_y_m, 0.0);
+  origin.linear() = Eigen::AngleAxisd(grid.origin_yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  out.origin(to_msg(origin));
+  std::vector<std::uint8_t>& cells = out.cells();
+  cells.resize(grid.cells.size());
+  for (std::size_t i = 0; i < grid.cells.size(); ++i) {
+    cells[i] = grid.cells[i] == OccupancyGrid::kUnknown ? 255 : static_cast<std::uint8_t>(grid.cells[i]);
+  }
+}
+
+OccupancyGrid from_msg(const msg::OccupancyGrid& in) {
+  OccupancyGrid grid;
+  grid.width = static_cast<int>(in.width());
+  grid.height = static_cast<int>(in.height());
+  grid.resolution_m = in.resolution_m();
+  const Eigen::Isometry3d origin = from_msg(in.origin());
+  grid.origin_x_m = origin.translation().x();
+  grid.origin_y_m = origin.translation().y();
+  const Eigen::Vector3d x_axis = origin.linear().col(0);
+  grid.origin_yaw_rad = std::atan2(x_axis.y(), x_axis.x());
+  grid.cells.resize(in.cells().size());
+  for (std::size_t i = 0; i < in.cells().size(); ++i) {
+    const std::uint8_t v = in.cells()[i];
+    if (v != 255 && v > 100) {
+      throw std::invalid_argument("occupancy grid from " + in.robot_id() + ": cell " + std::to_string(i) + " is " +
+                                  std::to_string(v) + " (0..100, or 255 for unknown)");
+    }
+    grid.cells[i] = v == 255 ? OccupancyGrid::kUnknown : static_cast<std::int8_t>(v);
+  }
+  if (auto e = grid.Validate()) {
+    throw std::invalid_argument("occupancy grid from " + in.robot_id() + ": " + e->field + " " + e->rule);
+  }
+  return grid;
+}
+
 }  // namespace semmap::runtime

@@ -108,7 +108,8 @@ int run_occupancy(const OccupancyArgs& args) {
     return 2;
   }
   const occupancy::VoxelOccupancyMap& voxels = *mapper.voxels();
-  const OccupancyGrid grid = mapper.grid();
+  // The mapper's grid has room to grow on every side; the saved map holds the known part.
+  const OccupancyGrid grid = cropped_to_known(mapper.grid());
 
   std::filesystem::create_directories(args.out_dir);
   const std::string out = args.out_dir + "/";

@@ -7,6 +7,7 @@
 //   origin_xy_m + R(origin_yaw_rad) * ((x + 0.5) * resolution_m, (y + 0.5) * resolution_m).
 // Images are stored top row first, so image row 0 is grid row height - 1.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -90,5 +91,36 @@ struct OccupancyGrid {
     return std::nullopt;
   }
 };
+
+// The part of `grid` that holds every known cell, plus margin_cells of unknown around it (within
+// the grid), with the origin moved to match; the grid itself when nothing is known.
+inline OccupancyGrid cropped_to_known(const OccupancyGrid& grid, int margin_cells = 10) {
+  int x0 = grid.width, y0 = grid.height, x1 = -1, y1 = -1;
+  for (int y = 0; y < grid.height; ++y) {
+    for (int x = 0; x < grid.width; ++x) {
+      if (grid.at(x, y) == OccupancyGrid::kUnknown) continue;
+      x0 = std::min(x0, x);
+      y0 = std::min(y0, y);
+      x1 = std::max(x1, x);
+      y1 = std::max(y1, y);
+    }
+  }
+  if (x1 < 0) return grid;
+  x0 = std::max(0, x0 - margin_cells);
+  y0 = std::max(0, y0 - margin_cells);
+  x1 = std::min(grid.width - 1, x1 + margin_cells);
+  y1 = std::min(grid.height - 1, y1 + margin_cells);
+  OccupancyGrid out = grid;
+  out.width = x1 - x0 + 1;
+  out.height = y1 - y0 + 1;
+  const double c = std::cos(grid.origin_yaw_rad), s = std::sin(grid.origin_yaw_rad);
+  out.origin_x_m = grid.origin_x_m + (c * x0 - s * y0) * grid.resolution_m;
+  out.origin_y_m = grid.origin_y_m + (s * x0 + c * y0) * grid.resolution_m;
+  out.cells.assign(static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height), OccupancyGrid::kUnknown);
+  for (int y = 0; y < out.height; ++y) {
+    for (int x = 0; x < out.width; ++x) out.at(x, y) = grid.at(x + x0, y + y0);
+  }
+  return out;
+}
 
 }  // namespace semmap

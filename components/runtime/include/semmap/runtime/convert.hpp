@@ -6,11 +6,13 @@
 
 #include <semmap/msg/Common.h>
 #include <semmap/msg/Keyframe.h>
+#include <semmap/msg/OccupancyGrid.h>
 #include <semmap/msg/Odometry.h>
 #include <semmap/msg/PointCloud.h>
 #include <semmap/msg/Trajectory.h>
 
 #include "semmap/core/keyframe.hpp"
+#include "semmap/core/occupancy_grid.hpp"
 #include "semmap/core/point_cloud.hpp"
 #include "semmap/core/pose.hpp"
 
@@ -38,5 +40,11 @@ msg::Odometry to_odometry_msg(const std::string& robot_id, std::int64_t stamp_ns
 // header.frame_id is "odom": the keyframe's pose is the odometry's T_odom_sensor.
 void to_msg(const Keyframe& keyframe, const std::string& robot_id, msg::Keyframe& out);
 Keyframe from_msg(const msg::Keyframe& keyframe);
+
+// Cells -1 (unknown) travel as 255. Fills `out` in place (the cells keep their capacity).
+void to_msg(const OccupancyGrid& grid, const std::string& robot_id, std::int64_t stamp_ns, msg::OccupancyGrid& out);
+// Throws std::invalid_argument when the message is inconsistent (cell count, a value above 100
+// that is not 255, a bad resolution): a peer's bug must not become a silently wrong map.
+OccupancyGrid from_msg(const msg::OccupancyGrid& grid);
 
 }  // namespace semmap::runtime

@@ -29,6 +29,8 @@ inline const TopicSpec kLidarOdometry{"semmap/odometry", "stream"};
 inline const TopicSpec kPoses{"semmap/poses", "map"};
 // The assembled, voxel-filtered 3D map (semmap::msg::PointCloud, frame "map"), map-like.
 inline const TopicSpec kMapCloud{"semmap/map_cloud", "map"};
+// The 2D navigation map of the occupancy component (semmap::msg::OccupancyGrid), map-like.
+inline const TopicSpec kOccupancy{"semmap/occupancy", "map"};
 // People detected by a robot's detector (semmap::msg::PeopleDetections).
 inline const TopicSpec kPeople{"semmap/people", "stream"};
 // Component heartbeats (semmap::msg::Status), keyed by robot and component.
@@ -36,7 +38,7 @@ inline const TopicSpec kStatus{"semmap/status", "map"};
 }  // namespace topics
 
 // The IDL type a topic carries.
-enum class MessageKind { kPointCloud, kTrajectory, kKeyframe, kStatus, kOdometry, kPeople };
+enum class MessageKind { kPointCloud, kTrajectory, kKeyframe, kStatus, kOdometry, kPeople, kOccupancyGrid };
 
 struct KnownTopic {
   TopicSpec spec;
@@ -53,7 +55,8 @@ inline std::vector<KnownTopic> known_topics() {
           {topics::kPeople, MessageKind::kPeople},
           {topics::kLidarOdometry, MessageKind::kOdometry},
           {topics::kPoses, MessageKind::kTrajectory},
-          {topics::kMapCloud, MessageKind::kPointCloud}};
+          {topics::kMapCloud, MessageKind::kPointCloud},
+          {topics::kOccupancy, MessageKind::kOccupancyGrid}};
 }
 
 inline std::optional<KnownTopic> find_known_topic(const std::string& name) {
