@@ -1,6 +1,23 @@
 #include "semmap/occupancy/map_comparison.hpp"
 
+#include <cmath>
+#include <utility>
+
 namespace semmap::occupancy {
+
+std::int8_t reference_label(const OccupancyGrid& estimate, int x, int y, const OccupancyGrid& reference) {
+  const Eigen::Vector2d centre = estimate.cell_centre_m(x, y);
+  const double q = estimate.resolution_m / 4;
+  const double c = std::cos(estimate.origin_yaw_rad), s = std::sin(estimate.origin_yaw_rad);
+  bool occupied = false;
+  for (const auto& [du, dv] : {std::pair{-q, -q}, std::pair{q, -q}, std::pair{-q, q}, std::pair{q, q}}) {
+    const auto cell = reference.cell_at_m(centre + Eigen::Vector2d(c * du - s * dv, s * du + c * dv));
+    const std::int8_t v = cell ? reference.at(cell->x(), cell->y()) : OccupancyGrid::kUnknown;
+    if (v == OccupancyGrid::kUnknown) return OccupancyGrid::kUnknown;
+    occupied = occupied || v >= 65;
+  }
+  return occupied ? OccupancyGrid::kOccupied : OccupancyGrid::kFree;
+}
 
 MapAgreement compare_maps(const OccupancyGrid& estimate, const OccupancyGrid& reference) {
   MapAgreement a;
@@ -8,8 +25,7 @@ MapAgreement compare_maps(const OccupancyGrid& estimate, const OccupancyGrid& re
     for (int x = 0; x < estimate.width; ++x) {
       const std::int8_t e = estimate.at(x, y);
       if (e == OccupancyGrid::kUnknown) continue;
-      const auto cell = reference.cell_at_m(estimate.cell_centre_m(x, y));
-      const std::int8_t r = cell ? reference.at(cell->x(), cell->y()) : OccupancyGrid::kUnknown;
+      const std::int8_t r = reference_label(estimate, x, y, reference);
       if (r == OccupancyGrid::kUnknown) {
         ++a.unknown_in_reference;
         continue;
@@ -25,10 +41,8 @@ MapAgreement compare_maps(const OccupancyGrid& estimate, const OccupancyGrid& re
       bool nearby = false;
       for (int dy = -1; dy <= 1 && !nearby; ++dy) {
         for (int dx = -1; dx <= 1 && !nearby; ++dx) {
-          const auto n = reference.cell_at_m(estimate.cell_centre_m(x, y) +
-                                             Eigen::Vector2d(dx, dy) * estimate.resolution_m);
-          if (!n) continue;
-          const std::int8_t v = reference.at(n->x(), n->y());
+          if (!estimate.contains(x + dx, y + dy)) continue;
+          const std::int8_t v = reference_label(estimate, x + dx, y + dy, reference);
           nearby = v != OccupancyGrid::kUnknown && (v >= 65) == e_occupied;
         }
       }

@@ -1,5 +1,7 @@
 #include "semmap/occupancy/occupancy_render.hpp"
 
+#include "semmap/occupancy/map_comparison.hpp"
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -49,8 +51,7 @@ void write_comparison_png(const std::string& path, const OccupancyGrid& estimate
   for (int y = 0; y < estimate.height; ++y) {
     for (int x = 0; x < estimate.width; ++x) {
       const std::int8_t e = estimate.at(x, y);
-      const auto c = reference.cell_at_m(estimate.cell_centre_m(x, y));
-      const std::int8_t r = c ? reference.at(c->x(), c->y()) : OccupancyGrid::kUnknown;
+      const std::int8_t r = reference_label(estimate, x, y, reference);
       cv::Vec3b colour(205, 205, 205);  // BGR
       if (e != OccupancyGrid::kUnknown) {
         const bool eo = e >= 65;

@@ -147,6 +147,7 @@ TEST(OccupancyMapper, InsertsNewKeyframesWithoutRebuildingAndGrowsWhenOneSeesBey
     rebuilds += u.rebuilt;
   }
   // Growth happens in 10 m steps: a handful of rebuilds over the whole route, not one per keyframe.
+  std::printf("%zu keyframes, %zu rebuilds after the first\n", run.clouds.size(), rebuilds);
   EXPECT_LE(rebuilds, 8u);
   EXPECT_EQ(mapper.rebuilds(), rebuilds + 1);
 }

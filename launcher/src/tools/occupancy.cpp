@@ -26,6 +26,7 @@ namespace {
 struct OccupancyArgs {
   std::string map_dir, out_dir, params_file, truth_yaml, align_to_tum;
   std::optional<double> h_min_m, h_max_m, resolution_m, sensor_height_m;
+  int png_size = 4000;
 };
 
 PointCloud occupied_voxels(const occupancy::VoxelOccupancyMap& map, double probability) {
@@ -114,7 +115,7 @@ int run_occupancy(const OccupancyArgs& args) {
   std::filesystem::create_directories(args.out_dir);
   const std::string out = args.out_dir + "/";
   write_map_server(out + "occupancy.yaml", grid);
-  occupancy::write_occupancy_png(out + "occupancy.png", grid, mapper.keyframe_poses());
+  occupancy::write_occupancy_png(out + "occupancy.png", grid, mapper.keyframe_poses(), args.png_size);
   write_pcd(out + "occupied_voxels.pcd", occupied_voxels(voxels, options.band.occupied_probability));
 
   std::size_t free = 0, occupied = 0;
@@ -164,7 +165,7 @@ int run_occupancy(const OccupancyArgs& args) {
   if (!args.truth_yaml.empty()) {
     const OccupancyGrid truth = read_map_server_yaml(args.truth_yaml);
     const occupancy::MapAgreement a = occupancy::compare_maps(grid, truth);
-    occupancy::write_comparison_png(out + "comparison.png", grid, truth);
+    occupancy::write_comparison_png(out + "comparison.png", grid, truth, args.png_size);
     summary["truth"] = {{"map", args.truth_yaml}, {"compared_cells", a.compared}, {"accuracy", a.accuracy()},
                         {"accuracy_within_one_cell", a.accuracy_within_one_cell()},
                         {"free_as_occupied", a.free_as_occupied}, {"occupied_as_free", a.occupied_as_free},
@@ -191,6 +192,9 @@ Tool add_occupancy(CLI::App& app) {
   command->add_option("--resolution", args->resolution_m, "voxel and cell size, m (default 0.1)");
   command->add_option("--sensor-height", args->sensor_height_m,
                       "the lidar's height above a level floor, m (default: the floor is estimated)");
+  command->add_option("--png-size", args->png_size, "the PNGs' longest side at most this many pixels (cells are 1 to 4 pixels)")
+      ->capture_default_str()
+      ->check(CLI::Range(16, 100000));
   command->add_option("--params", args->params_file, "YAML with the occupancy component's params (docs/configuration.md)");
   command->add_option("--truth", args->truth_yaml, "a map_server YAML to compare with (e.g. the simulator's ground truth)");
   command->add_option("--align-to", args->align_to_tum,

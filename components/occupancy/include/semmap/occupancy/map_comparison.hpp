@@ -1,6 +1,9 @@
 #pragma once
 // How well a 2D map agrees with a reference map (the simulator's true map), cell by cell: each
-// cell the estimate knows (free or occupied) is compared with the reference cell under its centre.
+// cell the estimate knows (free or occupied) is compared with what the reference says of the same
+// area, sampled at the four points a quarter cell from its centre (a finer reference, e.g. 5 cm
+// under 10 cm cells, is sampled at its own cell centres rather than on its cell boundaries):
+// occupied if a sample is, unknown if a sample is (not compared), free otherwise.
 
 #include <cstddef>
 
@@ -25,5 +28,9 @@ struct MapAgreement {
 
 // Both grids in the same frame. Occupied means a value >= 65 (map_server's occupied_thresh).
 MapAgreement compare_maps(const OccupancyGrid& estimate, const OccupancyGrid& reference);
+
+// What the reference says of the estimate's cell (x, y), by the sampling above: -1 unknown,
+// 0 free, 100 occupied.
+std::int8_t reference_label(const OccupancyGrid& estimate, int x, int y, const OccupancyGrid& reference);
 
 }  // namespace semmap::occupancy
