@@ -66,6 +66,18 @@ TEST(BadInput, UnknownComponentTypeListsTheKnownOnes) {
       << run.output;
 }
 
+TEST(BadInput, OccupancyBandUpsideDownIsNamedWithFileLineAndKey) {
+  const std::string dir = make_temp_dir("band");
+  write_file(dir + "/c.yaml",
+             "robots:\n  - id: r1\n    components:\n      - type: occupancy\n        params: {h_min_m: 2.5, h_max_m: 2.0}\n");
+  const LauncherRun run = run_launcher({"--check", dir + "/c.yaml"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("h_min_m"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("must be below h_max_m (got h_min_m 2.5 m, h_max_m 2 m)"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find(dir + "/c.yaml:5"), std::string::npos) << run.output;
+  fs::remove_all(dir);
+}
+
 TEST(BadInput, ValidConfigPassesTheCheck) {
   const std::string dir = make_temp_dir("check");
   const LauncherRun run = run_launcher({"--check", std::string(SEMMAP_SOURCE_DIR) + "/config/demo.yaml"}, dir);

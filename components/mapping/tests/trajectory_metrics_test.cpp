@@ -35,6 +35,30 @@ TEST(TrajectoryMetrics, AteIsZeroForARigidlyMovedCopyAndSeesAnOffsetPoint) {
                std::invalid_argument);
 }
 
+TEST(TrajectoryMetrics, PlanarAlignmentRecoversYawAndShiftAndNeverTilts) {
+  // An L-shaped route (a straight line leaves yaw undetermined), moved by a yaw and a shift.
+  Trajectory reference = straight_line(10, 0.5);
+  for (std::size_t i = 0; i < 10; ++i) {
+    PoseStamped p;
+    p.stamp_ns = static_cast<std::int64_t>(10 + i) * 100'000'000;
+    p.T_frame_body.translation() = Eigen::Vector3d(4.5, 0.5 * static_cast<double>(i + 1), 1.2);
+    reference.push_back(p);
+  }
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(-2.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(-7, 4, 0.3);
+  Trajectory estimate = reference;
+  for (auto& p : estimate) p.T_frame_body = T.inverse() * p.T_frame_body;
+  const Eigen::Isometry3d fitted = planar_alignment(estimate, reference);
+  EXPECT_LT((fitted.matrix() - T.matrix()).cwiseAbs().maxCoeff(), 1e-9);
+  // A height error that grows along the route (odometry drift) stays a height error: the fitted
+  // transform still turns about z only.
+  for (std::size_t i = 0; i < estimate.size(); ++i) estimate[i].T_frame_body.translation().z() += 0.01 * static_cast<double>(i);
+  const Eigen::Isometry3d drifted = planar_alignment(estimate, reference);
+  EXPECT_NEAR(drifted.linear()(2, 2), 1.0, 1e-12);
+  EXPECT_THROW(planar_alignment(Trajectory(estimate.begin(), estimate.begin() + 1), reference), std::invalid_argument);
+}
+
 TEST(TrajectoryMetrics, RpeMeasuresTheRelativeMotionError) {
   const Trajectory reference = straight_line(11, 1.0);
   Trajectory estimate = reference;
