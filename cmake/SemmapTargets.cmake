@@ -42,12 +42,20 @@ function(semmap_add_node name)
   target_include_directories(semmap_${name}_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
   target_link_libraries(semmap_${name}_node PUBLIC semmap::${name} semmap::runtime ${ARG_LIBS})
   semmap_target_defaults(semmap_${name}_node)
+  if(SEMMAP_UNIT_TESTS_ONLY)
+    # Only the launcher and the system tests link a node; the unit-test (sanitizer) build has
+    # neither, so it does not spend minutes compiling nodes nothing runs.
+    set_target_properties(semmap_${name}_node PROPERTIES EXCLUDE_FROM_ALL ON)
+  endif()
 endfunction()
 
-# semmap_add_test(NAME SOURCES ... LIBS ... [LABELS ...] [TIMEOUT s])
+# semmap_add_test(NAME SOURCES ... LIBS ... [LABELS ...] [TIMEOUT s] [COST s])
 # A GoogleTest executable registered with CTest, one CTest entry per test case.
+# COST (rough seconds of its longest case): ctest -j starts higher-cost tests first. A fresh CI
+# clone has no timing data from earlier runs, so without it a long case that comes last in the
+# list runs alone at the end while the other core idles.
 function(semmap_add_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;COST" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT SEMMAP_BUILD_TESTS)
     return()
   endif()
@@ -57,11 +65,15 @@ function(semmap_add_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
+  if(NOT ARG_COST)
+    set(ARG_COST 0)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                              SEMMAP_BINARY_DIR="${CMAKE_BINARY_DIR}")
   semmap_target_defaults(${name})
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+                                          COST ${ARG_COST}
                        DISCOVERY_TIMEOUT 30)
 endfunction()

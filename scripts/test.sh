@@ -10,7 +10,12 @@ jobs=$(nproc)
 if [ "${1:-}" = "--sanitize" ]; then
   werror=OFF
   [ "${CI:-}" = "true" ] && werror=ON
+  # -O1 -g1 instead of RelWithDebInfo's -O2 -g: with the sanitizers' instrumentation, full debug
+  # info (variable locations) and -O2 made the Eigen-heavy files compile 2-3x slower (g2o.cpp:
+  # 94 s -> 41 s of CPU). -O1 is what the ASan documentation recommends; -g1 keeps the line
+  # tables, so sanitizer reports still show function, file and line. NDEBUG stays as before.
   cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSEMMAP_SANITIZE=ON \
+        -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
         -DSEMMAP_UNIT_TESTS_ONLY=ON -DSEMMAP_BUILD_BENCH=OFF -DSEMMAP_WERROR="$werror"
   cmake --build build-sanitize -j "$jobs"
   # new_delete_type_mismatch: Fast DDS 2.9 deletes its StatisticsWriterImpl through a base pointer of

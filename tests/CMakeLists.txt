@@ -7,7 +7,8 @@ semmap_add_test(system_tests
   SOURCES system_test.cpp bad_input_test.cpp local_only_test.cpp offline_tools_test.cpp mapping_system_test.cpp occupancy_tool_test.cpp
   LIBS semmap_test_harness semmap::core semmap::sim semmap::mapping nlohmann_json::nlohmann_json
   LABELS system
-  TIMEOUT 180)
+  TIMEOUT 180
+  COST 15)  # mapping_system_test takes ~15 s: start it early (unit-test costs are sanitizer times)
 # The tests start the launcher binary; make sure it is built first.
 if(TARGET system_tests)
   add_dependencies(system_tests semmap-launch semmap)

@@ -8,4 +8,4 @@ semmap_add_library(mapping
 target_include_directories(semmap_mapping SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 semmap_add_test(mapping_tests SOURCES tests/offline_mapper_test.cpp tests/trajectory_metrics_test.cpp tests/scan_sources_test.cpp
-  LIBS semmap::mapping semmap::sim TIMEOUT 300)
+  LIBS semmap::mapping semmap::sim TIMEOUT 300 COST 90)

@@ -10,5 +10,5 @@ target_include_directories(semmap_occupancy SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS
 
 semmap_add_test(occupancy_tests
   SOURCES tests/voxel_occupancy_test.cpp tests/ground_plane_test.cpp tests/occupancy_mapper_test.cpp
-  LIBS semmap::occupancy semmap::sim TIMEOUT 300)
+  LIBS semmap::occupancy semmap::sim TIMEOUT 300 COST 30)
 semmap_add_node(occupancy SOURCES node/occupancy_node.cpp)

@@ -6,6 +6,6 @@ semmap_add_library(pose_graph
   PUBLIC_LIBS semmap::core semmap::registration
   PRIVATE_LIBS Ceres::ceres)
 
-semmap_add_test(pose_graph_tests SOURCES tests/pose_graph_test.cpp tests/keyframe_graph_test.cpp LIBS semmap::pose_graph TIMEOUT 300)
+semmap_add_test(pose_graph_tests SOURCES tests/pose_graph_test.cpp tests/keyframe_graph_test.cpp LIBS semmap::pose_graph TIMEOUT 300 COST 40)
 
 semmap_add_node(pose_graph SOURCES node/pose_graph_node.cpp)
