@@ -13,6 +13,7 @@
 
 #include "semmap/core/map_server.hpp"
 #include "semmap/core/pcd.hpp"
+#include "semmap/core/pick_slots.hpp"
 #include "semmap/core/tum.hpp"
 
 namespace semmap::sim {
@@ -82,19 +83,6 @@ OccupancyGrid true_occupancy(const BuiltWorld& world, double resolution_m, doubl
     }
   }
   return grid;
-}
-
-std::string pick_slots_json(const std::vector<PickSlot>& slots) {
-  nlohmann::json j;
-  j["frame"] = "map";
-  j["units"] = {{"length", "m"}, {"angle", "rad"}};
-  j["pick_slots"] = nlohmann::json::array();
-  for (const PickSlot& s : slots) {
-    j["pick_slots"].push_back({{"id", s.id}, {"rack", s.rack}, {"side", s.side}, {"x", s.center_m.x()},
-                               {"y", s.center_m.y()}, {"z", s.center_m.z()}, {"yaw", s.yaw_rad}, {"along", s.along_m},
-                               {"depth", s.depth_m}, {"in_production", s.in_production}, {"score", s.score}});
-  }
-  return j.dump(1);
 }
 
 void write_ground_truth(const BuiltWorld& world, const std::string& directory) {

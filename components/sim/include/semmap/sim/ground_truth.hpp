@@ -5,24 +5,15 @@
 #include <string>
 #include <vector>
 
+#include "semmap/core/pick_slots.hpp"
 #include "semmap/sim/box.hpp"
 #include "semmap/sim/world.hpp"
 
 namespace semmap::sim {
 
-// One pallet place at floor level on one accessible side of a rack.
-struct PickSlot {
-  std::string id;            // "<rack>-<side>-<bay>-<slot>", e.g. "A-left-03-1"
-  std::string rack;
-  std::string side;          // left or right of the rack's long axis
-  int bay = 0;
-  Eigen::Vector3d center_m = Eigen::Vector3d::Zero();  // floor level (z = 0), map frame
-  double yaw_rad = 0.0;      // direction of the rack's long axis
-  double along_m = 0.8;      // extent along the rack
-  double depth_m = 1.2;      // extent into the rack
-  bool in_production = true;
-  double score = 1.0;        // detection confidence; 1 for ground truth
-};
+// One pallet place at floor level on one accessible side of a rack: the core type, shared with
+// shelf detection so that both write one format (core/pick_slots.hpp).
+using PickSlot = semmap::PickSlot;
 
 // A rack as an oriented box on the floor.
 struct RackBox {

@@ -16,10 +16,8 @@ namespace semmap::sim {
 OccupancyGrid true_occupancy(const BuiltWorld& world, double resolution_m = 0.05, double h_min_m = 0.1,
                              double h_max_m = 2.0);
 
-// pick_slots.json in the format detection also writes (so one evaluator compares both).
-std::string pick_slots_json(const std::vector<PickSlot>& slots);
-
-// ground_truth/: pick_slots.json, racks.json, poles.csv, map.yaml + map.pgm, world.png.
+// ground_truth/: pick_slots.json (semmap::pick_slots_json, the format detection writes too),
+// racks.json, poles.csv, map.yaml + map.pgm, world.png.
 void write_ground_truth(const BuiltWorld& world, const std::string& directory);
 
 // A picture of the world from above: walls and clutter, racks, pick-slots (green: production,
