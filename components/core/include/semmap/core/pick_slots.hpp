@@ -30,8 +30,8 @@ struct PickSlot {
 std::string pick_slots_json(const std::vector<PickSlot>& slots);
 
 // Strict reading: throws ParseError naming the file, and the slot index and key, for malformed
-// JSON, a missing key, a value of the wrong type, a non-finite or non-positive extent, a frame
-// other than "map", or a duplicate id. Keys it does not know are ignored (room to grow).
+// JSON, a missing key, a value of the wrong type, a non-finite number, an extent that is not > 0,
+// a frame other than "map", or a duplicate id. Keys it does not know are ignored (room to grow).
 std::vector<PickSlot> parse_pick_slots(const std::string& text, const std::string& name_for_errors);
 std::vector<PickSlot> read_pick_slots(const std::string& path);  // ParseError when it cannot be read
 
