@@ -146,6 +146,29 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
   for (std::size_t i = 0; i < pole_points.size(); ++i) {
     if (counts[i] >= static_cast<std::size_t>(options.min_pole_points)) poles.push_back({sums[i] / counts[i], counts[i]});
   }
+  // One pole often comes out as several clusters stacked up (beams and goods cut its points);
+  // clusters within two pole widths in x-y are one pole.
+  {
+    const double merge_m = std::max(0.2, 2 * options.pole_width_m);
+    DisjointSets same(poles.size());
+    for (std::size_t i = 0; i < poles.size(); ++i) {
+      for (std::size_t j = i + 1; j < poles.size(); ++j) {
+        if ((poles[i].xy_m - poles[j].xy_m).norm() < merge_m) same.join(i, j);
+      }
+    }
+    std::vector<Pole> merged(poles.size(), Pole{Eigen::Vector2d::Zero(), 0});
+    for (std::size_t i = 0; i < poles.size(); ++i) {
+      Pole& m = merged[same.find(i)];
+      m.xy_m += poles[i].xy_m * static_cast<double>(poles[i].points);
+      m.points += poles[i].points;
+    }
+    poles.clear();
+    for (Pole& m : merged) {
+      if (m.points == 0) continue;
+      m.xy_m /= static_cast<double>(m.points);
+      poles.push_back(m);
+    }
+  }
   out.poles = poles.size();
   if (poles.empty()) {
     out.notes.push_back("no poles found (" + std::to_string(out.pole_points) + " pole-shaped points, no cluster of " +
@@ -153,11 +176,38 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
     return finish();
   }
 
-  // 3. Poles within the aisle width of each other: one rack.
+  // 3. Racks: poles linked along the racks' direction up to the aisle width w_a (goods hide poles,
+  //    so neighbours along a rack can be several bays apart) and across it only up to a pallet
+  //    depth and a half (the rows of one double rack), so that an aisle, always wider than that,
+  //    separates racks even where it is narrower than w_a. The direction: the mode of the
+  //    directions between nearby poles (1 degree bins, mod 180).
+  std::vector<double> histogram(180, 0.0);
+  for (std::size_t i = 0; i < poles.size(); ++i) {
+    for (std::size_t j = i + 1; j < poles.size(); ++j) {
+      const Eigen::Vector2d d = poles[j].xy_m - poles[i].xy_m;
+      if (d.norm() > options.aisle_width_m || d.norm() < 0.3) continue;
+      double a = std::atan2(d.y(), d.x()) * 180.0 / M_PI;
+      if (a < 0) a += 180.0;
+      histogram[static_cast<std::size_t>(a) % 180] += 1.0;
+    }
+  }
+  std::size_t peak = 0;
+  double best = -1;
+  for (std::size_t b = 0; b < 180; ++b) {
+    const double smoothed = histogram[(b + 179) % 180] + 2 * histogram[b] + histogram[(b + 1) % 180];
+    if (smoothed > best) {
+      best = smoothed;
+      peak = b;
+    }
+  }
+  const double dominant_yaw = wrap_half_pi((static_cast<double>(peak) + 0.5) * M_PI / 180.0);
+  const double across_link_m = 1.5 * options.pallet_depth_m;
   DisjointSets pole_sets(poles.size());
   for (std::size_t i = 0; i < poles.size(); ++i) {
     for (std::size_t j = i + 1; j < poles.size(); ++j) {
-      if ((poles[i].xy_m - poles[j].xy_m).norm() < options.aisle_width_m) pole_sets.join(i, j);
+      const Eigen::Vector2d d = poles[j].xy_m - poles[i].xy_m;
+      const double du = std::abs(d.dot(along(dominant_yaw))), dv = std::abs(d.dot(across(dominant_yaw)));
+      if (du < options.aisle_width_m && dv < across_link_m) pole_sets.join(i, j);
     }
   }
   std::vector<std::vector<std::size_t>> members(poles.size());
@@ -184,29 +234,14 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
     segments.push_back(std::move(s));
   }
 
-  // 4. Orientation: racks near the length-weighted dominant direction of their neighbours in yaw
-  //    take it (a rack's few poles give a noisier yaw than the whole warehouse's).
-  std::vector<double> lengths;
-  for (const auto& s : segments) {
-    double lo = INFINITY, hi = -INFINITY;
-    for (const auto& p : s.poles_m) {
-      const double u = (p - s.origin_m).dot(along(s.yaw_rad));
-      lo = std::min(lo, u);
-      hi = std::max(hi, u);
+  // 4. Orientation: racks within snap_angle_rad of the warehouse's dominant direction take it (a
+  //    rack's few poles, and one stray pole among them, give a noisier yaw than all the poles).
+  for (Segment& seg : segments) {
+    if (std::abs(wrap_half_pi(seg.yaw_rad - dominant_yaw)) <= options.snap_angle_rad) seg.yaw_rad = dominant_yaw;
+    else if (std::abs(wrap_half_pi(seg.yaw_rad - dominant_yaw - M_PI / 2)) <= options.snap_angle_rad) {
+      seg.yaw_rad = wrap_half_pi(dominant_yaw + M_PI / 2);
     }
-    lengths.push_back(hi - lo);
   }
-  std::vector<double> snapped(segments.size());
-  for (std::size_t i = 0; i < segments.size(); ++i) {
-    double c = 0, s = 0;  // doubled angles: directions pi apart are the same line
-    for (std::size_t j = 0; j < segments.size(); ++j) {
-      if (std::abs(wrap_half_pi(segments[j].yaw_rad - segments[i].yaw_rad)) > options.snap_angle_rad) continue;
-      c += lengths[j] * std::cos(2 * segments[j].yaw_rad);
-      s += lengths[j] * std::sin(2 * segments[j].yaw_rad);
-    }
-    snapped[i] = wrap_half_pi(0.5 * std::atan2(s, c));
-  }
-  for (std::size_t i = 0; i < segments.size(); ++i) segments[i].yaw_rad = snapped[i];
 
   // 5. The bay length: given, or the median gap between neighbouring poles of a row.
   struct Row {
@@ -306,8 +341,9 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
       double sign;
       const char* side;
     };
-    std::vector<Face> faces = {{&rows.back(), +1.0, "left"}};
-    if (rows.size() > 1) faces.push_back({&rows.front(), -1.0, "right"});
+    // With one row seen (the back hidden by goods or a wall), that row is the face, and either
+    // side may be the open one.
+    std::vector<Face> faces = {{&rows.back(), +1.0, "left"}, {&rows.front(), -1.0, "right"}};
     std::vector<std::pair<Face, std::size_t>> blocked;
     for (const Face& f : faces) {
       const double v_face = f.row->v_m + f.sign * options.pole_width_m / 2;

@@ -27,23 +27,28 @@ SimulatedMap simulate_map(const std::string& world_name, double duration_s) {
   sim::Simulation simulation(r.world, options);
   // The static map, as NDT-OM gives it in the seed: occupied voxels of the raytraced map (people
   // walking during the run are cleared by later rays).
+  // The static map, as NDT-OM gives it in the seed: the points whose 0.1 m voxel is occupied in
+  // the raytraced map (people walking during the run are cleared by later rays).
   occupancy::OccupancyOptions occ;
   occ.max_height_m = 6.0;
   occupancy::OccupancyMapper mapper(occ);
+  PointCloud all;
   for (std::size_t i = 0; i < simulation.step_count(); ++i) {
     sim::RobotFrame frame = simulation.step(i).front();
-    if (i % 10 != 0) continue;
-    mapper.add_keyframe(frame.stamp_ns, voxel_filter(crop_range(frame.scan, 0.5, 30.0), 0.05), frame.T_map_sensor);
+    if (i % 5 != 0) continue;
+    PointCloud scan = voxel_filter(crop_range(frame.scan, 0.5, 30.0), 0.05);
+    append(all, transformed(scan, frame.T_map_sensor, "map"));
+    if (i % 10 == 0) mapper.add_keyframe(frame.stamp_ns, scan, frame.T_map_sensor);
+    if (i % 200 == 0) all = voxel_filter(all, 0.05);
   }
+  all = voxel_filter(all, 0.05);
   mapper.update();
   const occupancy::VoxelOccupancyMap& v = *mapper.voxels();
   r.map.frame_id = "map";
-  for (int z = 0; z < v.size().z(); ++z)
-    for (int y = 0; y < v.size().y(); ++y)
-      for (int x = 0; x < v.size().x(); ++x) {
-        const std::size_t i = v.index({x, y, z});
-        if (v.observed(i) && v.probability(i) >= 0.75) r.map.points.push_back(v.voxel_centre_m({x, y, z}).cast<float>());
-      }
+  for (const auto& p : all.points) {
+    const auto voxel = v.voxel_at(p.cast<double>());
+    if (voxel && v.observed(v.index(*voxel)) && v.probability(v.index(*voxel)) >= 0.75) r.map.points.push_back(p);
+  }
   return r;
 }
 
@@ -88,6 +93,13 @@ TEST(ShelfDetector, FindsThePickSlotsOfTheOrklaLikeWarehouse) {
               d.points_in, d.points_in_band, d.pole_points, d.poles, d.racks.size(), d.pole_spacing_m, d.slots.size(), c.tp,
               c.fp, c.fn, c.f1(), d.time_ms);
   for (const auto& n : d.notes) std::printf("  note: %s\n", n.c_str());
+  for (const auto& rack : d.racks) {
+    std::printf("  %s at (%.2f, %.2f) yaw %.1f deg, %.2f x %.2f m, %zu poles, sides %zu:", rack.name.c_str(),
+                rack.center_m.x(), rack.center_m.y(), rack.yaw_rad * 180 / M_PI, rack.length_m, rack.depth_m,
+                rack.poles_m.size(), rack.accessible_sides.size());
+    for (const auto& p : rack.poles_m) std::printf(" (%.2f,%.2f)", p.x(), p.y());
+    std::printf("\n");
+  }
   EXPECT_GE(c.f1(), 0.9);
 }
 

@@ -36,7 +36,7 @@ struct ShelfOptions {
   int min_rack_poles = 4;         // fewer: too small to be a rack
   double row_gap_m = 0.35;        // poles within this across the rack form one row
   double wall_clearance_m = 0.8;  // a face with structure within this beyond it is not accessible
-  double snap_angle_rad = 0.087;  // 5 deg: racks this close to the dominant direction take it
+  double snap_angle_rad = 0.26;   // 15 deg: racks this close to the dominant direction take it
 
   std::optional<OptionError> Validate() const;
 };
