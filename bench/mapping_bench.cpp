@@ -39,6 +39,7 @@
 #include <pcl/point_types.h>
 #include <pcl/registration/ndt.h>
 
+#include "pin_cpu.hpp"
 #include "semmap/core/cloud_filters.hpp"
 #include "semmap/mapping/map_render.hpp"
 #include "semmap/mapping/offline_mapper.hpp"
@@ -265,15 +266,12 @@ StageBreakdown breakdown(const SimulatedRun& run, const OdometryRun& semmap_run)
 }
 
 void pin_to_one_cpu() {
-  const int cpu = std::max(0, sched_getcpu());
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  CPU_SET(cpu, &set);
-  if (sched_setaffinity(0, sizeof(set), &set) != 0) {
+  const std::optional<int> cpu = semmap::bench::pin_to_current_cpu();
+  if (!cpu) {
     std::fprintf(stderr, "sched_setaffinity failed; running single-threaded without pinning\n");
     std::printf("(not pinned: sched_setaffinity failed; single-threaded)\n");
   } else {
-    std::printf("Pinned to CPU %d (sched_setaffinity); semmap and PCL both run on one thread.\n\n", cpu);
+    std::printf("Pinned to CPU %d (sched_setaffinity); semmap and PCL both run on one thread.\n\n", *cpu);
   }
 }
 

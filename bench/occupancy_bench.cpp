@@ -60,6 +60,7 @@
 #include <octomap/OcTree.h>
 #include <octomap/Pointcloud.h>
 
+#include "pin_cpu.hpp"
 #include "semmap/core/cloud_filters.hpp"
 #include "semmap/core/pose.hpp"
 #include "semmap/occupancy/voxel_occupancy.hpp"
@@ -369,15 +370,12 @@ Config measure(const Keyframes& k, std::size_t n, double res, int repeat, bool a
 }
 
 void pin_to_one_cpu(Report& report) {
-  const int cpu = std::max(0, sched_getcpu());
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  CPU_SET(cpu, &set);
-  if (sched_setaffinity(0, sizeof(set), &set) != 0) {
+  const std::optional<int> cpu = semmap::bench::pin_to_current_cpu();
+  if (!cpu) {
     std::fprintf(stderr, "sched_setaffinity failed; running single-threaded without pinning\n");
     report.print("(not pinned: sched_setaffinity failed; single-threaded)\n\n");
   } else {
-    report.print("Pinned to CPU %d (sched_setaffinity); semmap and OctoMap both run on one thread.\n", cpu);
+    report.print("Pinned to CPU %d (sched_setaffinity); semmap and OctoMap both run on one thread.\n", *cpu);
   }
 }
 
