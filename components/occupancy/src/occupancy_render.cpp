@@ -10,11 +10,29 @@
 #include <opencv2/imgproc.hpp>
 
 namespace semmap::occupancy {
+namespace {
+
+// Cells 1 to 4 pixels each, so that small maps stay legible and the longest side <= max_pixels.
+int pixels_per_cell(const OccupancyGrid& grid, int max_pixels, const std::string& path) {
+  if (grid.width <= 0 || grid.height <= 0) throw std::invalid_argument(path + ": the occupancy grid is empty");
+  return std::max(1, std::min(4, max_pixels / std::max(grid.width, grid.height)));
+}
+
+void write_image(const std::string& path, const cv::Mat& image, const char* what) {
+  bool written = false;
+  try {
+    written = cv::imwrite(path, image);
+  } catch (const cv::Exception&) {
+    written = false;
+  }
+  if (!written) throw std::runtime_error(path + ": cannot write the " + what);
+}
+
+}  // namespace
 
 void write_occupancy_png(const std::string& path, const OccupancyGrid& grid, const Trajectory& trajectory_map,
                          int max_pixels) {
-  if (grid.width <= 0 || grid.height <= 0) throw std::invalid_argument(path + ": the occupancy grid is empty");
-  const int scale = std::max(1, std::min(4, max_pixels / std::max(grid.width, grid.height)));
+  const int scale = pixels_per_cell(grid, max_pixels, path);
   cv::Mat cells(grid.height, grid.width, CV_8UC3);
   for (int y = 0; y < grid.height; ++y) {
     for (int x = 0; x < grid.width; ++x) {
@@ -34,19 +52,12 @@ void write_occupancy_png(const std::string& path, const OccupancyGrid& grid, con
              pixel(trajectory_map[i].T_frame_body.translation()), cv::Scalar(200, 90, 0), std::max(1, scale / 2),
              cv::LINE_AA);
   }
-  bool written = false;
-  try {
-    written = cv::imwrite(path, image);
-  } catch (const cv::Exception&) {
-    written = false;
-  }
-  if (!written) throw std::runtime_error(path + ": cannot write the occupancy image");
+  write_image(path, image, "occupancy image");
 }
 
 void write_comparison_png(const std::string& path, const OccupancyGrid& estimate, const OccupancyGrid& reference,
                           int max_pixels) {
-  if (estimate.width <= 0 || estimate.height <= 0) throw std::invalid_argument(path + ": the occupancy grid is empty");
-  const int scale = std::max(1, std::min(4, max_pixels / std::max(estimate.width, estimate.height)));
+  const int scale = pixels_per_cell(estimate, max_pixels, path);
   cv::Mat cells(estimate.height, estimate.width, CV_8UC3);
   for (int y = 0; y < estimate.height; ++y) {
     for (int x = 0; x < estimate.width; ++x) {
@@ -64,13 +75,7 @@ void write_comparison_png(const std::string& path, const OccupancyGrid& estimate
   }
   cv::Mat image;
   cv::resize(cells, image, cv::Size(), scale, scale, cv::INTER_NEAREST);
-  bool written = false;
-  try {
-    written = cv::imwrite(path, image);
-  } catch (const cv::Exception&) {
-    written = false;
-  }
-  if (!written) throw std::runtime_error(path + ": cannot write the comparison image");
+  write_image(path, image, "comparison image");
 }
 
 }  // namespace semmap::occupancy
