@@ -20,4 +20,4 @@ semmap_add_test(core_tests
 # One test program per format family, so they can be worked on and run apart.
 semmap_add_test(core_g2o_tests SOURCES tests/g2o_test.cpp LIBS semmap::core)
 semmap_add_test(core_laser_people_tests SOURCES tests/carmen_test.cpp tests/people_tracks_test.cpp LIBS semmap::core)
-semmap_add_test(core_map_tests SOURCES tests/map_server_test.cpp tests/geojson_test.cpp LIBS semmap::core)
+semmap_add_test(core_map_tests SOURCES tests/map_server_test.cpp tests/occupancy_grid_test.cpp tests/geojson_test.cpp LIBS semmap::core)
