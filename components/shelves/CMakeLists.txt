@@ -1,8 +1,13 @@
 # Shelves: racks and pick-slots found without supervision, and their evaluation against ground truth.
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
 semmap_add_library(shelves
-  SOURCES src/slot_evaluation.cpp src/radius_grid.cpp src/shape_classification.cpp src/shelf_detector.cpp
-  PUBLIC_LIBS semmap::core semmap::occupancy)
+  SOURCES src/slot_evaluation.cpp src/slot_edits.cpp src/radius_grid.cpp src/shape_classification.cpp
+          src/pole_detection.cpp src/bay_lattice.cpp src/shelf_detector.cpp src/shelves_render.cpp
+  PUBLIC_LIBS semmap::core semmap::occupancy
+  PRIVATE_LIBS opencv_core opencv_imgcodecs opencv_imgproc)
+target_include_directories(semmap_shelves SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
-semmap_add_test(shelves_tests SOURCES tests/slot_evaluation_test.cpp LIBS semmap::shelves)
+semmap_add_test(shelves_tests SOURCES tests/slot_evaluation_test.cpp tests/bay_lattice_test.cpp tests/slot_edits_test.cpp
+  tests/site_profile_test.cpp LIBS semmap::shelves)
 # Detection on simulated warehouses: slow (full routes), not yet meeting its target (WIP).
 semmap_add_test(shelf_detector_tests SOURCES tests/shelf_detector_test.cpp LIBS semmap::shelves semmap::sim TIMEOUT 900)

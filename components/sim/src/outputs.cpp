@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "semmap/core/cloud_filters.hpp"
 #include "semmap/core/map_server.hpp"
 #include "semmap/core/pcd.hpp"
 #include "semmap/core/pick_slots.hpp"
@@ -165,11 +166,20 @@ void write_world_png(const BuiltWorld& world, const std::string& path, double pp
   if (!cv::imwrite(path, image)) throw std::runtime_error(path + ": cannot write the image");
 }
 
+namespace {
+// The true-pose map cloud: the range and voxel of `semmap map`'s map cloud, so that a detector
+// run on both sees the same kind of input and differs only by the poses.
+constexpr double kTrueMapMinRangeM = 0.5, kTrueMapMaxRangeM = 60.0, kTrueMapVoxelM = 0.1;
+constexpr std::size_t kTrueMapFilterEvery = 50;  // scans between filter passes (bounds memory)
+}  // namespace
+
 SimulationRunSummary write_simulation_run(Simulation& simulation, const std::string& directory,
                                           const std::function<void(std::size_t, std::size_t)>& progress) {
   SimulationRunSummary summary;
   fs::create_directories(directory + "/people");
   std::vector<Trajectory> truth, odometry;
+  std::vector<PointCloud> true_maps;  // every scan at its true pose, voxel-filtered as it grows
+  std::vector<std::size_t> true_map_scans_since_filter;
   std::vector<std::ofstream> places;
   std::ofstream tracks = open_or_throw(directory + "/people/tracks.csv");
   tracks << "t,id,x,y,vx,vy\n";
@@ -190,6 +200,8 @@ SimulationRunSummary write_simulation_run(Simulation& simulation, const std::str
         fs::create_directories(robot_dir + "/scans");
         truth.resize(static_cast<std::size_t>(f.robot) + 1);
         odometry.resize(static_cast<std::size_t>(f.robot) + 1);
+        true_maps.resize(static_cast<std::size_t>(f.robot) + 1);
+        true_map_scans_since_filter.resize(static_cast<std::size_t>(f.robot) + 1, 0);
         places.push_back(open_or_throw(robot_dir + "/places.csv"));
         places.back() << "seq,stamp_ns,region,aisle\n";
       }
@@ -198,6 +210,12 @@ SimulationRunSummary write_simulation_run(Simulation& simulation, const std::str
       write_pcd(robot_dir + name, f.scan);
       truth[static_cast<std::size_t>(f.robot)].push_back({f.stamp_ns, f.T_map_sensor});
       odometry[static_cast<std::size_t>(f.robot)].push_back({f.stamp_ns, f.T_odom_sensor});
+      PointCloud& true_map = true_maps[static_cast<std::size_t>(f.robot)];
+      append(true_map, transformed(crop_range(f.scan, kTrueMapMinRangeM, kTrueMapMaxRangeM), f.T_map_sensor, "map"));
+      if (++true_map_scans_since_filter[static_cast<std::size_t>(f.robot)] == kTrueMapFilterEvery) {
+        true_map = voxel_filter(true_map, kTrueMapVoxelM);
+        true_map_scans_since_filter[static_cast<std::size_t>(f.robot)] = 0;
+      }
       places[static_cast<std::size_t>(f.robot)] << f.seq << ',' << f.stamp_ns << ',' << f.place.region << ','
                                                  << f.place.aisle << '\n';
       for (const Detection& d : f.detections) {
@@ -217,6 +235,7 @@ SimulationRunSummary write_simulation_run(Simulation& simulation, const std::str
     const std::string robot_dir = directory + "/robot" + std::to_string(k + 1);
     write_tum(robot_dir + "/poses.tum", truth[k]);
     write_tum(robot_dir + "/odometry.tum", odometry[k]);
+    write_pcd(robot_dir + "/true_map.pcd", voxel_filter(true_maps[k], kTrueMapVoxelM));
   }
   return summary;
 }

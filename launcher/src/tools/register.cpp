@@ -23,6 +23,7 @@
 #include "semmap/core/pcd.hpp"
 #include "semmap/core/ply.hpp"
 #include "semmap/registration/d2d_registration.hpp"
+#include "cloud_input.hpp"
 #include "tool.hpp"
 
 namespace semmap::tools {
@@ -38,20 +39,6 @@ struct RegisterArgs {
   std::vector<double> resolutions;
   bool json = false;
 };
-
-// Reads .pcd or .ply by extension; false for any other extension.
-bool read_cloud(const std::string& path, PointCloud& cloud) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".pcd") {
-    cloud = read_pcd(path);
-    return true;
-  }
-  if (ext == ".ply") {
-    cloud = read_ply(path);
-    return true;
-  }
-  return false;
-}
 
 std::size_t finite_count(const PointCloud& cloud) {
   return static_cast<std::size_t>(

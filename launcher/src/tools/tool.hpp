@@ -23,5 +23,6 @@ Tool add_register(CLI::App& app);
 Tool add_optimize(CLI::App& app);
 Tool add_occupancy(CLI::App& app);
 Tool add_eval_shelves(CLI::App& app);
+Tool add_shelves(CLI::App& app);
 
 }  // namespace semmap::tools

@@ -1,15 +1,13 @@
 #pragma once
-// Unsupervised rack and pick-slot detection in a 3D point-cloud map (seed §3.1):
-//   the floor estimated (occupancy's RANSAC plane + tiles) and the points outside the pole band
-//   h_min_m .. h_max_m above it removed; every point classified by its local shape
-//   (shape_classification.hpp); pole points clustered at the radius r, clusters of fewer than m
-//   points dropped; poles clustered again with the aisle width w_a, one segment per rack; racks
-//   deeper than two pallets or with too few poles dropped; an oriented box per rack; pick-slots
-//   of the pallet's size placed on its accessible long sides, bay by bay between the detected
-//   poles (a gap of k pole spacings, where goods hid poles, is k bays).
-// Beyond the seed: rack orientations are snapped to the dominant direction of the racks around
-// them (a rack's own poles give a noisier yaw), and the pole spacing is estimated from the data
-// when the site profile leaves it out.
+// Unsupervised rack and pick-slot detection in a 3D point-cloud map (seed §3.1;
+// docs/methods/shelves.md): poles (pole_detection.hpp) grouped into racks, one segment per rack,
+// along the warehouse's dominant direction; racks deeper than two pallets or with too few poles
+// dropped; each rack's bays from the lattice its poles stand on (bay_lattice.hpp), so that poles
+// hidden by goods are inferred and pole-like things beside a rack are not bays; an oriented box
+// per rack; pick-slots of the pallet's size on its accessible long sides, bay by bay.
+// Beyond the seed: rack orientations snapped to the dominant direction of the poles (a rack's own
+// few poles give a noisier yaw), the pole spacing per rack and w_a estimated from the data when
+// the site profile leaves them out.
 
 #include <optional>
 #include <string>
@@ -18,23 +16,27 @@
 #include "semmap/core/options.hpp"
 #include "semmap/core/pick_slots.hpp"
 #include "semmap/core/point_cloud.hpp"
-#include "semmap/shelves/shape_classification.hpp"
+#include "semmap/shelves/bay_lattice.hpp"
+#include "semmap/shelves/pole_detection.hpp"
 
 namespace semmap::shelves {
 
 struct ShelfOptions {
-  ShapeOptions shape;             // r (radius_m) and t_l (line_threshold)
+  PoleOptions poles;              // floor, band, shape (r, t_l), m
+  BayLatticeOptions lattice;      // spacing search and the tolerance of a pole on the lattice
   double voxel_m = 0.05;          // the map is voxel-filtered to this first (0: not)
-  double h_min_m = 0.2;           // above the floor: poles are searched from here ...
-  double h_max_m = 4.0;           // ... to here (rack tops, lights and the ceiling above)
-  int min_pole_points = 5;        // m: smaller pole clusters are stray evidence
-  double aisle_width_m = 2.2;     // w_a: poles nearer than this belong to one rack
+  std::optional<double> aisle_width_m;   // w_a: the longest gap along a rack between seen poles; estimated when not given
+  std::optional<double> pole_spacing_m;  // the bay length; estimated per rack when not given
   double pallet_along_m = 0.8;    // the pick-slot (pallet) size
   double pallet_depth_m = 1.2;
   double pole_width_m = 0.1;
-  std::optional<double> pole_spacing_m;  // bay length; estimated from the poles when not given
+  double min_pole_height_m = 2.0; // a rack pole spans at least this much of the band (most goods edges do not)
   int min_rack_poles = 4;         // fewer: too small to be a rack
   double row_gap_m = 0.35;        // poles within this across the rack form one row
+  double common_spacing_share = 0.7;  // a rack takes the warehouse's common spacing when it explains this share
+                                      // of the poles its own best spacing does
+  double max_bridge_m = 12.0;     // poles of one row further apart than w_a still link, up to this, where the
+                                  // rack's structure runs on between them (goods hid the poles between)
   double wall_clearance_m = 0.8;  // a face with structure within this beyond it is not accessible
   double snap_angle_rad = 0.26;   // 15 deg: racks this close to the dominant direction take it
 
@@ -42,14 +44,15 @@ struct ShelfOptions {
 };
 
 struct RackDetection {
-  std::string name;               // R01, R02, ... by position
+  std::string name;               // R01, R02, ... in order of position (y, then x)
   Eigen::Vector2d center_m = Eigen::Vector2d::Zero();
   double yaw_rad = 0.0;           // the long axis, in (-pi/2, pi/2]
   double length_m = 0.0, depth_m = 0.0;
   bool double_sided = false;
   std::vector<std::string> accessible_sides;  // "left" (+v, to the left of yaw) and/or "right"
-  std::vector<Eigen::Vector2d> poles_m;
+  std::vector<Eigen::Vector2d> poles_m;       // the poles on its lattice
   double pole_spacing_m = 0.0;
+  int bays = 0;
 };
 
 struct ShelfDetection {
@@ -57,7 +60,10 @@ struct ShelfDetection {
   std::vector<RackDetection> racks;
   std::vector<Eigen::Vector2d> other_poles_m;  // pole clusters not in any rack (for the overlay)
   std::size_t points_in = 0, points_not_finite = 0, points_in_band = 0, pole_points = 0, poles = 0;
-  double pole_spacing_m = 0.0;    // given or estimated
+  double pole_spacing_m = 0.0;    // the most common bay length, given or estimated
+  double aisle_width_m = 0.0;     // w_a, given or estimated
+  std::vector<Eigen::Vector2f> band_cells_m;  // centres of the band_cell_m cells with band points (overlay)
+  double band_cell_m = 0.1;
   std::vector<std::string> notes; // why the result is empty or thin, and what was dropped
   double time_ms = 0.0;
 };
