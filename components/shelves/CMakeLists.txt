@@ -9,5 +9,6 @@ target_include_directories(semmap_shelves SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 semmap_add_test(shelves_tests SOURCES tests/slot_evaluation_test.cpp tests/bay_lattice_test.cpp tests/slot_edits_test.cpp
   tests/site_profile_test.cpp LIBS semmap::shelves)
-# Detection on simulated warehouses: slow (full routes), not yet meeting its target (WIP).
-semmap_add_test(shelf_detector_tests SOURCES tests/shelf_detector_test.cpp LIBS semmap::shelves semmap::sim TIMEOUT 900)
+# Detection on the simulated warehouses (whole routes: a minute each; not in the sanitizer run).
+semmap_add_test(shelf_detector_tests SOURCES tests/shelf_detector_test.cpp LIBS semmap::shelves semmap::sim
+  LABELS system TIMEOUT 600 COST 60)

@@ -1,5 +1,6 @@
 #include "semmap/shelves/pole_detection.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -63,49 +64,53 @@ PoleDetection detect_poles(const std::vector<Eigen::Vector3f>& points, const Pol
       for (std::uint32_t j : near) point_sets.join(i, j);
     }
   }
-  std::vector<Pole> clusters(pole_points.size());
-  for (auto& c : clusters) {
-    c.bottom_m = INFINITY;
-    c.top_m = -INFINITY;
+  // Each cluster's members; clusters within merge_m of each other in x-y (by their medians) are
+  // one pole, placed at the median of all its points: goods beside a pole lend its clusters points
+  // on one side, which pull a mean off the pole by up to 0.2 m.
+  std::vector<std::vector<std::uint32_t>> members(pole_points.size());
+  for (std::size_t i = 0; i < pole_points.size(); ++i) members[point_sets.find(i)].push_back(static_cast<std::uint32_t>(i));
+  const auto median_xy = [&](const std::vector<std::uint32_t>& idx) {
+    std::vector<double> xs, ys;
+    for (std::uint32_t i : idx) {
+      xs.push_back(pole_points[i].x());
+      ys.push_back(pole_points[i].y());
+    }
+    const auto mid = static_cast<std::ptrdiff_t>(xs.size() / 2);
+    std::nth_element(xs.begin(), xs.begin() + mid, xs.end());
+    std::nth_element(ys.begin(), ys.begin() + mid, ys.end());
+    return Eigen::Vector2d(xs[static_cast<std::size_t>(mid)], ys[static_cast<std::size_t>(mid)]);
+  };
+  std::vector<std::vector<std::uint32_t>> kept;
+  std::vector<Eigen::Vector2d> kept_xy;
+  for (auto& m : members) {
+    if (m.size() < static_cast<std::size_t>(options.min_pole_points)) continue;
+    kept_xy.push_back(median_xy(m));
+    kept.push_back(std::move(m));
   }
-  for (std::size_t i = 0; i < pole_points.size(); ++i) {
-    Pole& c = clusters[point_sets.find(i)];
-    const double h = out.floor->height_m(pole_points[i].cast<double>());
-    c.xy_m += pole_points[i].head<2>().cast<double>();
-    ++c.points;
-    c.bottom_m = std::min(c.bottom_m, h);
-    c.top_m = std::max(c.top_m, h);
-  }
-  std::vector<Pole> kept;
-  for (Pole& c : clusters) {
-    if (c.points < static_cast<std::size_t>(options.min_pole_points)) continue;
-    c.xy_m /= static_cast<double>(c.points);
-    kept.push_back(c);
-  }
-
-  // Stacked clusters of one pole merged.
   DisjointSets same(kept.size());
   for (std::size_t i = 0; i < kept.size(); ++i) {
     for (std::size_t j = i + 1; j < kept.size(); ++j) {
-      if ((kept[i].xy_m - kept[j].xy_m).norm() < options.merge_m) same.join(i, j);
+      if ((kept_xy[i] - kept_xy[j]).norm() < options.merge_m) same.join(i, j);
     }
   }
-  std::vector<Pole> merged(kept.size());
-  for (auto& m : merged) {
-    m.bottom_m = INFINITY;
-    m.top_m = -INFINITY;
-  }
+  std::vector<std::vector<std::uint32_t>> poles(kept.size());
   for (std::size_t i = 0; i < kept.size(); ++i) {
-    Pole& m = merged[same.find(i)];
-    m.xy_m += kept[i].xy_m * static_cast<double>(kept[i].points);
-    m.points += kept[i].points;
-    m.bottom_m = std::min(m.bottom_m, kept[i].bottom_m);
-    m.top_m = std::max(m.top_m, kept[i].top_m);
+    auto& p = poles[same.find(i)];
+    p.insert(p.end(), kept[i].begin(), kept[i].end());
   }
-  for (Pole& m : merged) {
-    if (m.points == 0) continue;
-    m.xy_m /= static_cast<double>(m.points);
-    out.poles.push_back(m);
+  for (const auto& idx : poles) {
+    if (idx.empty()) continue;
+    Pole pole;
+    pole.xy_m = median_xy(idx);
+    pole.points = idx.size();
+    pole.bottom_m = INFINITY;
+    pole.top_m = -INFINITY;
+    for (std::uint32_t i : idx) {
+      const double h = out.floor->height_m(pole_points[i].cast<double>());
+      pole.bottom_m = std::min(pole.bottom_m, h);
+      pole.top_m = std::max(pole.top_m, h);
+    }
+    out.poles.push_back(pole);
   }
   return out;
 }

@@ -56,20 +56,24 @@ double dominant_direction(const std::vector<Pole>& poles, double max_pair_m) {
   }
   // Refined below the bin: the mean direction of the pairs within a bin and a half of the peak
   // (half a degree is 0.4 m at the end of a 50 m rack).
-  const double peak_rad = (static_cast<double>(peak) + 0.5) * M_PI / 180.0;
-  double sum = 0, n = 0;
-  for (std::size_t i = 0; i < poles.size(); ++i) {
-    for (std::size_t j = i + 1; j < poles.size(); ++j) {
-      const Eigen::Vector2d d = poles[j].xy_m - poles[i].xy_m;
-      if (d.norm() > max_pair_m || d.norm() < 0.3) continue;
-      const double offset = wrap_half_pi(std::atan2(d.y(), d.x()) - peak_rad);
-      if (std::abs(offset) <= 1.5 * M_PI / 180.0) {
-        sum += offset;
-        n += 1;
+  // A few rounds, each window centred on the last mean.
+  double direction = (static_cast<double>(peak) + 0.5) * M_PI / 180.0;
+  for (int round = 0; round < 4; ++round) {
+    double sum = 0, n = 0;
+    for (std::size_t i = 0; i < poles.size(); ++i) {
+      for (std::size_t j = i + 1; j < poles.size(); ++j) {
+        const Eigen::Vector2d d = poles[j].xy_m - poles[i].xy_m;
+        if (d.norm() > max_pair_m || d.norm() < 0.3) continue;
+        const double offset = wrap_half_pi(std::atan2(d.y(), d.x()) - direction);
+        if (std::abs(offset) <= 1.5 * M_PI / 180.0) {
+          sum += offset;
+          n += 1;
+        }
       }
     }
+    if (n > 0) direction += sum / n;
   }
-  return wrap_half_pi(peak_rad + (n > 0 ? sum / n : 0.0));
+  return wrap_half_pi(direction);
 }
 
 // The top view of the band as a set of cells, to ask whether structure runs on between two points.
@@ -150,6 +154,7 @@ std::optional<OptionError> ShelfOptions::Validate() const {
     return OptionError{"pole_spacing_m", "must hold at least one pallet between poles (got " + format_number(*pole_spacing_m) + ")"};
   }
   if (auto e = require_non_negative("min_pole_height_m", min_pole_height_m)) return e;
+  if (auto e = require_non_negative("min_pallet_clearance_m", min_pallet_clearance_m)) return e;
   if (auto e = require_in_range("min_rack_poles", min_rack_poles, 2, 1000000)) return e;
   if (auto e = require_positive("row_gap_m", row_gap_m)) return e;
   if (auto e = require_non_negative("max_bridge_m", max_bridge_m)) return e;
@@ -286,7 +291,13 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
     segments.push_back(std::move(s));
   }
 
-  // 3. Per rack: the bay lattice of its poles; poles off it are not the rack's.
+  // 3. Per rack: the bay lattice of its poles; poles off it are not the rack's. A bay holds at
+  //    least one pallet with the clearance racking standards ask for on each side (FEM 10.3.01:
+  //    75 mm); without that floor, the gaps between pallets side by side, which the pallets'
+  //    edges outline like poles, would pass for bays a third as long.
+  BayLatticeOptions lattice_options = options.lattice;
+  lattice_options.min_spacing_m = std::max(lattice_options.min_spacing_m,
+                                           options.pallet_along_m + options.pole_width_m + 2 * options.min_pallet_clearance_m);
   struct Rack {
     Segment segment;
     BayLattice lattice;
@@ -295,7 +306,7 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
   for (Segment& s : segments) {
     std::vector<double> u;
     for (const auto& p : s.poles_m) u.push_back((p - s.origin_m).dot(along(s.yaw_rad)));
-    const std::optional<BayLattice> lattice = fit_bay_lattice(u, options.lattice, options.pole_spacing_m);
+    const std::optional<BayLattice> lattice = fit_bay_lattice(u, lattice_options, options.pole_spacing_m);
     if (!lattice) {
       out.notes.push_back("a group of " + std::to_string(s.poles_m.size()) + " poles without a regular spacing dropped");
       for (const auto& p : s.poles_m) out.other_poles_m.push_back(p);
@@ -325,7 +336,7 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
       if (std::abs(r.lattice.spacing_m - out.pole_spacing_m) < options.lattice.tolerance_m) continue;
       std::vector<double> u;
       for (const auto& p : r.segment.poles_m) u.push_back((p - r.segment.origin_m).dot(along(r.segment.yaw_rad)));
-      const std::optional<BayLattice> common = fit_bay_lattice(u, options.lattice, out.pole_spacing_m);
+      const std::optional<BayLattice> common = fit_bay_lattice(u, lattice_options, out.pole_spacing_m);
       if (common && static_cast<double>(common->poles_on) >= options.common_spacing_share * static_cast<double>(r.lattice.poles_on)) {
         Segment on{{}, r.segment.yaw_rad, r.segment.origin_m};
         for (std::size_t i = 0; i < u.size(); ++i) {

@@ -41,12 +41,12 @@ TEST(BayLattice, PrefersTheLargestSpacingThatExplainsThePoles) {
 }
 
 TEST(BayLattice, TakesTheSitesSpacingWhenGiven) {
-  const std::vector<double> u = {0.05, 1.85, 3.55, 5.45};
+  const std::vector<double> u = {0.03, 1.83, 3.57, 5.43};
   const auto lattice = fit_bay_lattice(u, BayLatticeOptions{}, 1.8);
   ASSERT_TRUE(lattice);
   EXPECT_DOUBLE_EQ(lattice->spacing_m, 1.8);
   EXPECT_EQ(lattice->bays(), 3);
-  EXPECT_NEAR(lattice->phase_m, 0.025, 1e-9);  // the mean offset of the four poles from 0, 1.8, 3.6, 5.4
+  EXPECT_NEAR(lattice->phase_m, 0.015, 1e-9);  // the mean offset of the four poles from 0, 1.8, 3.6, 5.4
 }
 
 TEST(BayLattice, NeedsTwoPolesOnOneLattice) {

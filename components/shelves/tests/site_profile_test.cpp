@@ -13,7 +13,7 @@ TEST(SiteProfile, ReadsTheShippedProfilesWithTheSeedsParameters) {
   EXPECT_EQ(orkla.options.aisle_width_m, 4.5);
   EXPECT_EQ(orkla.options.poles.shape.radius_m, 0.35);
   EXPECT_EQ(orkla.options.poles.min_pole_points, 5);
-  EXPECT_EQ(orkla.options.poles.shape.line_threshold, 0.25);
+  EXPECT_EQ(orkla.options.poles.shape.line_threshold, 0.75);  // not the seed's 0.25: see the profile
   EXPECT_EQ(orkla.options.pallet_along_m, 0.8);
   EXPECT_EQ(orkla.options.pallet_depth_m, 1.2);
   const SiteProfile coop = read_site_profile(std::string(SEMMAP_SOURCE_DIR) + "/config/sites/coop.yaml");

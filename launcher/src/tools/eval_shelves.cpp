@@ -2,12 +2,15 @@
 // simulator's ground_truth/pick_slots.json): precision, recall and F1 of a one-to-one matching
 // of slot centres (docs/methods/shelves.md, "Evaluation").
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
 
 #include "semmap/core/pick_slots.hpp"
+#include "semmap/core/tum.hpp"
+#include "semmap/mapping/trajectory_metrics.hpp"
 #include "semmap/shelves/slot_evaluation.hpp"
 #include "tool.hpp"
 
@@ -15,7 +18,7 @@ namespace semmap::tools {
 namespace {
 
 struct EvalShelvesArgs {
-  std::string detected_path, truth_path;
+  std::string detected_path, truth_path, trajectory_tum, align_to_tum;
   bool json = false;
   shelves::SlotEvaluationOptions options;
 };
@@ -35,7 +38,22 @@ int run_eval_shelves(const EvalShelvesArgs& args) {
     std::cerr << "semmap eval-shelves: --max-distance: " << e->rule << "\n";
     return 2;
   }
-  const std::vector<PickSlot> detected = read_pick_slots(args.detected_path);
+  if (args.trajectory_tum.empty() != args.align_to_tum.empty()) {
+    std::cerr << "semmap eval-shelves: --trajectory and --align-to go together\n";
+    return 2;
+  }
+  std::vector<PickSlot> detected = read_pick_slots(args.detected_path);
+  if (!args.align_to_tum.empty()) {
+    // The detection's map frame (semmap map's: the first keyframe's sensor) put in the truth's,
+    // by a turn about z and a shift fitting the trajectory to the reference trajectory.
+    const Eigen::Isometry3d T_truth_map =
+        mapping::planar_alignment(read_tum(args.trajectory_tum), read_tum(args.align_to_tum));
+    const double yaw = std::atan2(T_truth_map.linear()(1, 0), T_truth_map.linear()(0, 0));
+    for (PickSlot& slot : detected) {
+      slot.center_m = T_truth_map * slot.center_m;
+      slot.yaw_rad += yaw;
+    }
+  }
   const std::vector<PickSlot> truth = read_pick_slots(args.truth_path);
   const shelves::SlotEvaluation r = shelves::evaluate_slots(detected, truth, args.options);
 
@@ -72,6 +90,9 @@ Tool add_eval_shelves(CLI::App& app) {
   command->add_option("--detected", args->detected_path, "detected pick-slots (pick-slot JSON, docs/formats.md)")->required();
   command->add_option("--truth", args->truth_path, "true pick-slots, e.g. the simulator's ground_truth/pick_slots.json")
       ->required();
+  command->add_option("--trajectory", args->trajectory_tum, "the detection map's trajectory (TUM), e.g. semmap map's trajectory.tum");
+  command->add_option("--align-to", args->align_to_tum,
+                      "with --trajectory: the truth's trajectory (TUM); the detections are put in its frame first");
   command->add_flag("--json", args->json, "one JSON object on stdout instead of the human summary");
   command->add_option("--max-distance", args->options.max_distance_m, "largest x-y distance of matched centres, m")
       ->capture_default_str();

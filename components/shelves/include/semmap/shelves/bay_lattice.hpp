@@ -16,9 +16,9 @@ namespace semmap::shelves {
 struct BayLatticeOptions {
   double min_spacing_m = 0.9;     // a pallet and a pole
   double max_spacing_m = 4.0;
-  double step_m = 0.01;           // the spacing search's step
+  double step_m = 0.005;          // the spacing search's step (16 bays x 5 mm: within the tolerance)
   double tolerance_m = 0.07;      // a pole this near a lattice point is on it (pallet edges beside a gap are ~0.08 off)
-  double empty_penalty = 0.5;     // per lattice point without a pole (poles hidden by goods: < 1)
+  double empty_penalty = 0.2;     // per lattice point without a pole (goods hide most poles in full racks)
 };
 
 struct BayLattice {

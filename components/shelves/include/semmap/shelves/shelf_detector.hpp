@@ -30,6 +30,7 @@ struct ShelfOptions {
   double pallet_along_m = 0.8;    // the pick-slot (pallet) size
   double pallet_depth_m = 1.2;
   double pole_width_m = 0.1;
+  double min_pallet_clearance_m = 0.075;  // a bay is at least a pallet, a pole and this on each side (FEM 10.3.01)
   double min_pole_height_m = 2.0; // a rack pole spans at least this much of the band (most goods edges do not)
   int min_rack_poles = 4;         // fewer: too small to be a rack
   double row_gap_m = 0.35;        // poles within this across the rack form one row
