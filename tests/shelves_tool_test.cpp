@@ -165,3 +165,72 @@ TEST(ShelvesTool, BadInputIsNamedAndExitsTwo) {
 
 }  // namespace
 }  // namespace semmap::testing
+
+namespace semmap::testing {
+namespace {
+
+// semmap shelves as a user runs it: a cloud and a site profile in, pick-slot JSON + GeoJSON + PNG out.
+TEST(ShelvesTool, WritesSlotsGeoJsonAndOverlayAndAppliesEdits) {
+  const std::string dir = make_temp_dir("shelves_detect");
+  const std::string world = std::string(SEMMAP_SOURCE_DIR) + "/config/worlds/orkla_like.yaml";
+  const std::string site = std::string(SEMMAP_SOURCE_DIR) + "/config/sites/orkla.yaml";
+  ASSERT_EQ(run_semmap({"simulate", "--world", world, "--out", dir + "/sim", "--duration", "30"}, dir).exit_code, 0);
+  const ToolRun run = run_semmap({"shelves", dir + "/sim/robot1/true_map.pcd", "--site", site, "--out",
+                                  dir + "/out/slots.json", "--png", dir + "/out/overlay.png"}, dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const json slots = json::parse(read_file(dir + "/out/slots.json"));
+  const json geo = json::parse(read_file(dir + "/out/slots.geojson"));
+  ASSERT_GT(slots.at("pick_slots").size(), 0u) << run.out;
+  EXPECT_EQ(geo.at("features").size(), slots.at("pick_slots").size());
+  EXPECT_GT(fs::file_size(dir + "/out/overlay.png"), 1000u);
+
+  // Staff remove the first slot by id, one by place, add one, and one edit is stale.
+  const json first = slots.at("pick_slots").at(0), second = slots.at("pick_slots").at(1);
+  write_file(dir + "/edits.yaml", "remove:\n  - {id: " + first.at("id").get<std::string>() + "}\n  - {x_m: " +
+                                      std::to_string(second.at("x").get<double>() + 0.1) + ", y_m: " +
+                                      std::to_string(second.at("y").get<double>()) + "}\n  - {id: no-such-slot}\n" +
+                                      "add:\n  - {id: dock-1, x_m: 30, y_m: 4, yaw_deg: 90}\n");
+  const ToolRun edited = run_semmap({"shelves", dir + "/sim/robot1/true_map.pcd", "--site", site, "--out",
+                                     dir + "/out/edited.json", "--edits", dir + "/edits.yaml"}, dir);
+  ASSERT_EQ(edited.exit_code, 0) << edited.err;
+  EXPECT_NE(edited.out.find("2 removed, 1 added"), std::string::npos) << edited.out;
+  EXPECT_NE(edited.err.find("no-such-slot"), std::string::npos) << edited.err;
+  const json after = json::parse(read_file(dir + "/out/edited.json"));
+  EXPECT_EQ(after.at("pick_slots").size(), slots.at("pick_slots").size() - 1);
+}
+
+TEST(ShelvesTool, ACloudWithoutFloorGivesAnEmptyValidResultAndSaysWhy) {
+  const std::string dir = make_temp_dir("shelves_nofloor");
+  // A vertical wall of points and two NaN points: no floor to measure heights from.
+  std::string pcd = "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
+  std::string body;
+  std::size_t n = 0;
+  for (int i = 0; i < 50; ++i) {
+    for (int k = 0; k < 30; ++k, ++n) body += std::to_string(0.1 * i) + " 2.0 " + std::to_string(0.1 * k) + "\n";
+  }
+  body += "nan 1 1\n1 nan 1\n";
+  n += 2;
+  pcd += "WIDTH " + std::to_string(n) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + std::to_string(n) + "\nDATA ascii\n" + body;
+  write_file(dir + "/wall.pcd", pcd);
+  const ToolRun run = run_semmap({"shelves", dir + "/wall.pcd", "--site", std::string(SEMMAP_SOURCE_DIR) + "/config/sites/coop.yaml",
+                                  "--out", dir + "/slots.json"}, dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.err.find("2 points with NaN"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("no floor found"), std::string::npos) << run.err;
+  EXPECT_EQ(json::parse(read_file(dir + "/slots.json")).at("pick_slots"), json::array());
+}
+
+TEST(ShelvesTool, RefusesASiteProfileWithANegativeWidthNamingTheKey) {
+  const std::string dir = make_temp_dir("shelves_badsite");
+  write_file(dir + "/site.yaml", "name: x\npallet: {along_m: -0.8, depth_m: 1.2}\n");
+  write_file(dir + "/empty.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                                 "WIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n");
+  const ToolRun run = run_semmap({"shelves", dir + "/empty.pcd", "--site", dir + "/site.yaml", "--out", dir + "/s.json"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("site.yaml"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("along_m"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(dir + "/s.json"));
+}
+
+}  // namespace
+}  // namespace semmap::testing
