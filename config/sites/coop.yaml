@@ -7,3 +7,5 @@ aisle_width_m: 2.2                     # w_a
 radius_m: 0.35                         # r
 min_pole_points: 5                     # m
 line_threshold: 0.75                   # t_l on λ2/λ3
+min_pole_height_m: 1.0                 # goods stand proud of the faces: poles are seen through
+                                       # 0.15 m gaps from across a 2.3 m aisle, over short spans

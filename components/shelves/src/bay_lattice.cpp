@@ -93,6 +93,8 @@ std::optional<BayLattice> fit_bay_lattice(const std::vector<double>& u, const Ba
     phase = x(0);
     spacing = x(1);
   }
+  // Least squares may not leave the spacings searched (a fit dragged below the smallest bay).
+  if (!fixed_spacing_m && (spacing < o.min_spacing_m - o.step_m || spacing > o.max_spacing_m + o.step_m)) return std::nullopt;
   BayLattice lattice;
   lattice.spacing_m = spacing;
   lattice.phase_m = phase;

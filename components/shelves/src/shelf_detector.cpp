@@ -139,6 +139,157 @@ struct Segment {
   Eigen::Vector2d origin_m = Eigen::Vector2d::Zero();  // the rack frame: u along yaw, v to the left
 };
 
+double max_rack_depth(const ShelfOptions& o) { return 2 * o.pallet_depth_m + 0.8; }
+
+// A pole group deeper than a double rack is racks chained across aisles by stray poles (clutter,
+// people, goods edges in the aisle): its rows, weakest first, are dropped until the rest falls
+// apart at gaps a rack's rows never have (1.5 pallet depths) into pieces no deeper than a rack.
+std::vector<Segment> split_too_deep(Segment s, const ShelfOptions& o, std::vector<Eigen::Vector2d>& dropped) {
+  struct Row {
+    double v = 0;
+    std::vector<Eigen::Vector2d> poles;
+  };
+  std::vector<std::pair<double, Eigen::Vector2d>> by_v;
+  for (const auto& p : s.poles_m) by_v.push_back({(p - s.origin_m).dot(across(s.yaw_rad)), p});
+  std::sort(by_v.begin(), by_v.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Row> rows;
+  for (std::size_t k = 0; k < by_v.size(); ++k) {
+    if (k == 0 || by_v[k].first - by_v[k - 1].first > o.row_gap_m) rows.push_back({by_v[k].first, {}});
+    rows.back().poles.push_back(by_v[k].second);
+  }
+  const double gap_m = 1.5 * o.pallet_depth_m;
+  std::vector<Segment> pieces;
+  std::vector<std::vector<Row>> pending = {rows};
+  while (!pending.empty()) {
+    std::vector<Row> group = std::move(pending.back());
+    pending.pop_back();
+    if (group.empty()) continue;
+    const double depth = group.back().v - group.front().v + o.pole_width_m;
+    std::size_t count = 0;
+    for (const Row& r : group) count += r.poles.size();
+    if (depth <= max_rack_depth(o) || group.size() == 1) {
+      Segment piece{{}, s.yaw_rad, s.origin_m};
+      for (const Row& r : group) piece.poles_m.insert(piece.poles_m.end(), r.poles.begin(), r.poles.end());
+      if (static_cast<int>(count) >= o.min_rack_poles) pieces.push_back(std::move(piece));
+      else dropped.insert(dropped.end(), piece.poles_m.begin(), piece.poles_m.end());
+      continue;
+    }
+    const auto weakest = std::min_element(group.begin(), group.end(),
+                                          [](const Row& a, const Row& b) { return a.poles.size() < b.poles.size(); });
+    dropped.insert(dropped.end(), weakest->poles.begin(), weakest->poles.end());
+    group.erase(weakest);
+    std::vector<Row> chunk;
+    for (std::size_t k = 0; k < group.size(); ++k) {
+      if (k > 0 && group[k].v - group[k - 1].v >= gap_m) {
+        pending.push_back(std::move(chunk));
+        chunk.clear();
+      }
+      chunk.push_back(std::move(group[k]));
+    }
+    pending.push_back(std::move(chunk));
+  }
+  return pieces;
+}
+
+struct RackCandidate {
+  Segment segment;     // every pole of the group; lattice.on_lattice says which are the rack's
+  BayLattice lattice;
+};
+
+struct RackGrouping {
+  std::vector<RackCandidate> racks;
+  std::vector<Eigen::Vector2d> other_poles_m;
+  std::vector<std::string> notes;
+  double link_along_m = 0.0;
+  std::size_t poles_on = 0;  // poles on the racks' lattices: how well this axis explains the poles
+};
+
+// Steps 2 and 3 for one choice of the racks' long axis (one of the two dominant directions).
+RackGrouping group_racks(const std::vector<Pole>& poles, double axis_yaw, const BandCells& band_cells,
+                         const BayLatticeOptions& lattice_options, const ShelfOptions& options) {
+  RackGrouping grouping;
+  double link_along_m = 0.0;
+  if (options.aisle_width_m) {
+    link_along_m = *options.aisle_width_m;
+  } else {
+    // Without w_a: three and a half times the common gap between neighbours in a row (two hidden
+    // poles in a row still link).
+    std::vector<double> gaps;
+    for (std::size_t i = 0; i < poles.size(); ++i) {
+      double nearest = INFINITY;
+      for (std::size_t j = 0; j < poles.size(); ++j) {
+        const Eigen::Vector2d d = poles[j].xy_m - poles[i].xy_m;
+        const double du = std::abs(d.dot(along(axis_yaw))), dv = std::abs(d.dot(across(axis_yaw)));
+        if (j != i && dv < options.row_gap_m && du >= options.lattice.min_spacing_m) nearest = std::min(nearest, du);
+      }
+      if (nearest <= options.lattice.max_spacing_m) gaps.push_back(nearest);
+    }
+    link_along_m = 3.5 * (gaps.empty() ? options.lattice.max_spacing_m : median(gaps));
+  }
+  grouping.link_along_m = link_along_m;
+  const double across_link_m = 1.5 * options.pallet_depth_m;
+  // Further along one row, poles link while the rack's structure (beams, goods) runs on between
+  // them without a break: goods hide several poles in a row, but an aisle across the rack is
+  // empty in the band.
+  DisjointSets pole_sets(poles.size());
+  for (std::size_t i = 0; i < poles.size(); ++i) {
+    for (std::size_t j = i + 1; j < poles.size(); ++j) {
+      const Eigen::Vector2d d = poles[j].xy_m - poles[i].xy_m;
+      const double du = std::abs(d.dot(along(axis_yaw))), dv = std::abs(d.dot(across(axis_yaw)));
+      if (du < link_along_m && dv < across_link_m) pole_sets.join(i, j);
+      else if (du < options.max_bridge_m && dv < options.row_gap_m &&
+               band_cells.continuous(poles[i].xy_m, poles[j].xy_m, options.row_gap_m / 2)) {
+        pole_sets.join(i, j);
+      }
+    }
+  }
+  std::vector<std::vector<std::size_t>> members(poles.size());
+  for (std::size_t i = 0; i < poles.size(); ++i) members[pole_sets.find(i)].push_back(i);
+  std::vector<Segment> segments;
+  for (const auto& m : members) {
+    if (m.empty()) continue;
+    if (static_cast<int>(m.size()) < options.min_rack_poles) {
+      for (std::size_t i : m) grouping.other_poles_m.push_back(poles[i].xy_m);
+      continue;
+    }
+    Segment s;
+    for (std::size_t i : m) s.poles_m.push_back(poles[i].xy_m);
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto& p : s.poles_m) mean += p;
+    mean /= static_cast<double>(s.poles_m.size());
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    for (const auto& p : s.poles_m) cov += (p - mean) * (p - mean).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(cov);
+    const Eigen::Vector2d axis = solver.eigenvectors().col(1);
+    s.yaw_rad = wrap_half_pi(std::atan2(axis.y(), axis.x()));
+    // Orientation: racks within snap_angle_rad of the dominant direction (or its normal) take it.
+    if (std::abs(wrap_half_pi(s.yaw_rad - axis_yaw)) <= options.snap_angle_rad) s.yaw_rad = axis_yaw;
+    else if (std::abs(wrap_half_pi(s.yaw_rad - axis_yaw - M_PI / 2)) <= options.snap_angle_rad) {
+      s.yaw_rad = wrap_half_pi(axis_yaw + M_PI / 2);
+    }
+    s.origin_m = mean;
+    for (Segment& piece : split_too_deep(std::move(s), options, grouping.other_poles_m)) segments.push_back(std::move(piece));
+  }
+
+  for (Segment& s : segments) {
+    std::vector<double> u;
+    for (const auto& p : s.poles_m) u.push_back((p - s.origin_m).dot(along(s.yaw_rad)));
+    const std::optional<BayLattice> lattice = fit_bay_lattice(u, lattice_options, options.pole_spacing_m);
+    if (!lattice) {
+      grouping.notes.push_back("a group of " + std::to_string(s.poles_m.size()) + " poles without a regular spacing dropped");
+      for (const auto& p : s.poles_m) grouping.other_poles_m.push_back(p);
+      continue;
+    }
+    if (static_cast<int>(lattice->poles_on) < options.min_rack_poles) {
+      for (const auto& p : s.poles_m) grouping.other_poles_m.push_back(p);
+      continue;
+    }
+    grouping.racks.push_back({std::move(s), *lattice});  // all its poles: the common spacing may refit them
+  }
+  for (const RackCandidate& r : grouping.racks) grouping.poles_on += r.lattice.poles_on;
+  return grouping;
+}
+
 }  // namespace
 
 std::optional<OptionError> ShelfOptions::Validate() const {
@@ -226,128 +377,53 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
   //    neighbours along a rack can be several bays apart) and across it only up to a pallet depth
   //    and a half (the rows of one double rack), so that an aisle, always wider than that,
   //    separates racks even where it is narrower than w_a.
+  //    The long axis is one of the two dominant directions (the pole pairs' mode and its normal):
+  //    poles of racks aligned in a grid line up across the racks too, so both are tried and the
+  //    one that puts more poles on rack lattices wins.
+  // 3. Per rack (group_racks): the bay lattice of its poles; poles off it are not the rack's. A
+  //    bay holds at least one pallet with the clearance racking standards ask for on each side
+  //    (FEM 10.3.01: 75 mm); without that floor, the gaps between pallets side by side, which
+  //    the pallets' edges outline like poles, would pass for bays a third as long.
   const double dominant_yaw = dominant_direction(poles, options.lattice.max_spacing_m);
-  double link_along_m = 0.0;
-  if (options.aisle_width_m) {
-    link_along_m = *options.aisle_width_m;
-  } else {
-    // Without w_a: three and a half times the common gap between neighbours in a row (two hidden
-    // poles in a row still link).
-    std::vector<double> gaps;
-    for (std::size_t i = 0; i < poles.size(); ++i) {
-      double nearest = INFINITY;
-      for (std::size_t j = 0; j < poles.size(); ++j) {
-        const Eigen::Vector2d d = poles[j].xy_m - poles[i].xy_m;
-        const double du = std::abs(d.dot(along(dominant_yaw))), dv = std::abs(d.dot(across(dominant_yaw)));
-        if (j != i && dv < options.row_gap_m && du >= options.lattice.min_spacing_m) nearest = std::min(nearest, du);
-      }
-      if (nearest <= options.lattice.max_spacing_m) gaps.push_back(nearest);
-    }
-    link_along_m = 3.5 * (gaps.empty() ? options.lattice.max_spacing_m : median(gaps));
-  }
-  out.aisle_width_m = link_along_m;
-  const double across_link_m = 1.5 * options.pallet_depth_m;
-  // Further along one row, poles link while the rack's structure (beams, goods) runs on between
-  // them without a break: goods hide several poles in a row, but an aisle across the rack is
-  // empty in the band.
   const BandCells band_cells(out.band_cells_m, out.band_cell_m);
-  DisjointSets pole_sets(poles.size());
-  for (std::size_t i = 0; i < poles.size(); ++i) {
-    for (std::size_t j = i + 1; j < poles.size(); ++j) {
-      const Eigen::Vector2d d = poles[j].xy_m - poles[i].xy_m;
-      const double du = std::abs(d.dot(along(dominant_yaw))), dv = std::abs(d.dot(across(dominant_yaw)));
-      if (du < link_along_m && dv < across_link_m) pole_sets.join(i, j);
-      else if (du < options.max_bridge_m && dv < options.row_gap_m &&
-               band_cells.continuous(poles[i].xy_m, poles[j].xy_m, options.row_gap_m / 2)) {
-        pole_sets.join(i, j);
-      }
-    }
-  }
-  std::vector<std::vector<std::size_t>> members(poles.size());
-  for (std::size_t i = 0; i < poles.size(); ++i) members[pole_sets.find(i)].push_back(i);
-  std::vector<Segment> segments;
-  for (const auto& m : members) {
-    if (m.empty()) continue;
-    if (static_cast<int>(m.size()) < options.min_rack_poles) {
-      for (std::size_t i : m) out.other_poles_m.push_back(poles[i].xy_m);
-      continue;
-    }
-    Segment s;
-    for (std::size_t i : m) s.poles_m.push_back(poles[i].xy_m);
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    for (const auto& p : s.poles_m) mean += p;
-    mean /= static_cast<double>(s.poles_m.size());
-    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-    for (const auto& p : s.poles_m) cov += (p - mean) * (p - mean).transpose();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(cov);
-    const Eigen::Vector2d axis = solver.eigenvectors().col(1);
-    s.yaw_rad = wrap_half_pi(std::atan2(axis.y(), axis.x()));
-    // Orientation: racks within snap_angle_rad of the dominant direction (or its normal) take it.
-    if (std::abs(wrap_half_pi(s.yaw_rad - dominant_yaw)) <= options.snap_angle_rad) s.yaw_rad = dominant_yaw;
-    else if (std::abs(wrap_half_pi(s.yaw_rad - dominant_yaw - M_PI / 2)) <= options.snap_angle_rad) {
-      s.yaw_rad = wrap_half_pi(dominant_yaw + M_PI / 2);
-    }
-    s.origin_m = mean;
-    segments.push_back(std::move(s));
-  }
-
-  // 3. Per rack: the bay lattice of its poles; poles off it are not the rack's. A bay holds at
-  //    least one pallet with the clearance racking standards ask for on each side (FEM 10.3.01:
-  //    75 mm); without that floor, the gaps between pallets side by side, which the pallets'
-  //    edges outline like poles, would pass for bays a third as long.
   BayLatticeOptions lattice_options = options.lattice;
   lattice_options.min_spacing_m = std::max(lattice_options.min_spacing_m,
                                            options.pallet_along_m + options.pole_width_m + 2 * options.min_pallet_clearance_m);
-  struct Rack {
-    Segment segment;
-    BayLattice lattice;
-  };
-  std::vector<Rack> racks;
-  for (Segment& s : segments) {
-    std::vector<double> u;
-    for (const auto& p : s.poles_m) u.push_back((p - s.origin_m).dot(along(s.yaw_rad)));
-    const std::optional<BayLattice> lattice = fit_bay_lattice(u, lattice_options, options.pole_spacing_m);
-    if (!lattice) {
-      out.notes.push_back("a group of " + std::to_string(s.poles_m.size()) + " poles without a regular spacing dropped");
-      for (const auto& p : s.poles_m) out.other_poles_m.push_back(p);
-      continue;
-    }
-    Segment on;
-    on.yaw_rad = s.yaw_rad;
-    on.origin_m = s.origin_m;
-    for (std::size_t i = 0; i < u.size(); ++i) {
-      (lattice->on_lattice[i] ? on.poles_m : out.other_poles_m).push_back(s.poles_m[i]);
-    }
-    if (static_cast<int>(on.poles_m.size()) < options.min_rack_poles) {
-      for (const auto& p : on.poles_m) out.other_poles_m.push_back(p);
-      continue;
-    }
-    racks.push_back({std::move(on), *lattice});
-  }
+  RackGrouping grouping = group_racks(poles, dominant_yaw, band_cells, lattice_options, options);
+  RackGrouping normal = group_racks(poles, wrap_half_pi(dominant_yaw + M_PI / 2), band_cells, lattice_options, options);
+  if (normal.poles_on > grouping.poles_on) grouping = std::move(normal);
+  out.aisle_width_m = grouping.link_along_m;
+  out.other_poles_m.insert(out.other_poles_m.end(), grouping.other_poles_m.begin(), grouping.other_poles_m.end());
+  out.notes.insert(out.notes.end(), grouping.notes.begin(), grouping.notes.end());
+  std::vector<RackCandidate>& racks = grouping.racks;
   // The warehouse's common spacing (the median over the racks, each counted by its poles on the
   // lattice) is a prior for each rack: a rack whose few poles fit a fraction of it as well (goods
   // edges at the gaps between pallets look like poles a third of a bay apart) takes it when it
   // explains nearly as many of its poles.
   std::vector<double> spacings;
-  for (const Rack& r : racks) spacings.insert(spacings.end(), r.lattice.poles_on, r.lattice.spacing_m);
+  for (const RackCandidate& r : racks) spacings.insert(spacings.end(), r.lattice.poles_on, r.lattice.spacing_m);
   out.pole_spacing_m = options.pole_spacing_m.value_or(median(spacings));
   if (!options.pole_spacing_m && out.pole_spacing_m > 0) {
-    for (Rack& r : racks) {
+    for (RackCandidate& r : racks) {
       if (std::abs(r.lattice.spacing_m - out.pole_spacing_m) < options.lattice.tolerance_m) continue;
       std::vector<double> u;
       for (const auto& p : r.segment.poles_m) u.push_back((p - r.segment.origin_m).dot(along(r.segment.yaw_rad)));
       const std::optional<BayLattice> common = fit_bay_lattice(u, lattice_options, out.pole_spacing_m);
       if (common && static_cast<double>(common->poles_on) >= options.common_spacing_share * static_cast<double>(r.lattice.poles_on)) {
-        Segment on{{}, r.segment.yaw_rad, r.segment.origin_m};
-        for (std::size_t i = 0; i < u.size(); ++i) {
-          (common->on_lattice[i] ? on.poles_m : out.other_poles_m).push_back(r.segment.poles_m[i]);
-        }
-        r = {std::move(on), *common};
+        r.lattice = *common;
       }
     }
   }
+  // From here on a rack's poles are those on its lattice.
+  for (RackCandidate& r : racks) {
+    std::vector<Eigen::Vector2d> on;
+    for (std::size_t i = 0; i < r.segment.poles_m.size(); ++i) {
+      (r.lattice.on_lattice[i] ? on : out.other_poles_m).push_back(r.segment.poles_m[i]);
+    }
+    r.segment.poles_m = std::move(on);
+  }
   // Names in order of position, so that they stay put across runs on a similar map.
-  std::sort(racks.begin(), racks.end(), [](const Rack& a, const Rack& b) {
+  std::sort(racks.begin(), racks.end(), [](const RackCandidate& a, const RackCandidate& b) {
     const Eigen::Vector2d ca = a.segment.origin_m, cb = b.segment.origin_m;
     return std::lround(ca.y()) != std::lround(cb.y()) ? ca.y() < cb.y() : ca.x() < cb.x();
   });
@@ -363,9 +439,9 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
     }
     return n;
   };
-  const double max_depth = 2 * options.pallet_depth_m + 0.8;
+  const double max_depth = max_rack_depth(options);
   int rack_number = 0;
-  for (const Rack& r : racks) {
+  for (const RackCandidate& r : racks) {
     const Segment& s = r.segment;
     const BayLattice& lat = r.lattice;
     const std::vector<Row> rows = rows_of(s.poles_m, s.origin_m, s.yaw_rad, options.row_gap_m);

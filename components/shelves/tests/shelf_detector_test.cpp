@@ -58,12 +58,9 @@ TEST(ShelfDetector, FindsThePickSlotsOfTheOrklaLikeWarehouse) {
   EXPECT_GE(detect_and_score("orkla_like", "orkla").f1, 0.98);
 }
 
-TEST(ShelfDetector, FindsMostPickSlotsOfTheCoopLikeWarehouse) {
-  // Not yet at the seed's > 0.99: lanes whose face poles goods hide almost all of are found in
-  // part (measured F1 0.82, precision 1.0). The floor guards what works until that is solved.
-  const SlotEvaluation e = detect_and_score("coop_like", "coop");
-  EXPECT_GE(e.precision, 0.98);
-  EXPECT_GE(e.f1, 0.75);
+TEST(ShelfDetector, FindsThePickSlotsOfTheCoopLikeWarehouse) {
+  // Measured 544 of 552 with no false positive (F1 0.993; the seed reports > 0.99 at Coop).
+  EXPECT_GE(detect_and_score("coop_like", "coop").f1, 0.98);
 }
 
 }  // namespace
