@@ -308,6 +308,7 @@ std::optional<OptionError> ShelfOptions::Validate() const {
   if (auto e = require_non_negative("min_pallet_clearance_m", min_pallet_clearance_m)) return e;
   if (auto e = require_in_range("min_rack_poles", min_rack_poles, 2, 1000000)) return e;
   if (auto e = require_positive("row_gap_m", row_gap_m)) return e;
+  if (auto e = require_in_range("max_inferred_end_bays", max_inferred_end_bays, 0, 100)) return e;
   if (auto e = require_non_negative("max_bridge_m", max_bridge_m)) return e;
   if (auto e = require_in_range("common_spacing_share", common_spacing_share, 0.0, 1.0)) return e;
   if (auto e = require_non_negative("wall_clearance_m", wall_clearance_m)) return e;
@@ -443,7 +444,7 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
   int rack_number = 0;
   for (const RackCandidate& r : racks) {
     const Segment& s = r.segment;
-    const BayLattice& lat = r.lattice;
+    BayLattice lat = r.lattice;
     const std::vector<Row> rows = rows_of(s.poles_m, s.origin_m, s.yaw_rad, options.row_gap_m);
     const double v_lo = rows.front().v_m, v_hi = rows.back().v_m;
     const double depth = v_hi - v_lo + options.pole_width_m;
@@ -452,6 +453,22 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
       for (const auto& p : s.poles_m) out.other_poles_m.push_back(p);
       continue;
     }
+    // End bays whose end poles goods hid: the lattice spans the poles seen, but where the rack's
+    // structure (beams, goods) runs on for a whole bay along both outer rows, that bay is the
+    // rack's too (an aisle across the lane is empty in the band).
+    const auto structure_runs = [&](int k_from, int k_to) {
+      for (const Row* row : {&rows.front(), &rows.back()}) {
+        const Eigen::Vector2d a = s.origin_m + along(s.yaw_rad) * lat.u(k_from) + across(s.yaw_rad) * row->v_m;
+        const Eigen::Vector2d b = s.origin_m + along(s.yaw_rad) * lat.u(k_to) + across(s.yaw_rad) * row->v_m;
+        if (!band_cells.continuous(a, b, options.row_gap_m / 2)) return false;
+      }
+      return true;
+    };
+    for (int n = 0; n < options.max_inferred_end_bays && structure_runs(lat.last, lat.last + 1); ++n) ++lat.last;
+    for (int n = 0; n < options.max_inferred_end_bays && structure_runs(lat.first, lat.first - 1); ++n) --lat.first;
+    lat.phase_m = lat.u(lat.first);
+    lat.last -= lat.first;
+    lat.first = 0;
     const int per_bay = static_cast<int>(std::floor((lat.spacing_m - options.pole_width_m) / options.pallet_along_m + 1e-9));
     if (per_bay < 1) continue;
     const double u_lo = lat.u(lat.first), u_hi = lat.u(lat.last);

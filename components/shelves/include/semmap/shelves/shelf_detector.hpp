@@ -34,6 +34,7 @@ struct ShelfOptions {
   double min_pole_height_m = 2.0; // a rack pole spans at least this much of the band (most goods edges do not)
   int min_rack_poles = 4;         // fewer: too small to be a rack
   double row_gap_m = 0.35;        // poles within this across the rack form one row
+  int max_inferred_end_bays = 2;  // bays added at a rack's end where its structure runs on past the last pole seen
   double common_spacing_share = 0.7;  // a rack takes the warehouse's common spacing when it explains this share
                                       // of the poles its own best spacing does
   double max_bridge_m = 12.0;     // poles of one row further apart than w_a still link, up to this, where the
