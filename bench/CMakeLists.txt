@@ -58,3 +58,11 @@ target_include_directories(occupancy_bench SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS
 target_compile_definitions(occupancy_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                    OCTOMAP_VERSION_STRING="${OCTOMAP_VERSION}")
 semmap_target_defaults(occupancy_bench)
+
+# Shelf detection on a 10-million-point map; PCL's k-d tree + covariance beside the local-shape step.
+find_package(PCL REQUIRED COMPONENTS common kdtree)
+add_executable(shelves_bench shelves_bench.cpp)
+target_link_libraries(shelves_bench PRIVATE semmap::shelves semmap::sim CLI11::CLI11 ${PCL_LIBRARIES})
+target_include_directories(shelves_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(shelves_bench PRIVATE ${PCL_DEFINITIONS} SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+semmap_target_defaults(shelves_bench)

@@ -82,21 +82,25 @@ class BandCells {
   BandCells(const std::vector<Eigen::Vector2f>& centres_m, double cell_m) : cell_m_(cell_m) {
     for (const auto& c : centres_m) cells_.insert(key(c.x(), c.y()));
   }
-  // True when every step of one cell along a-b has a band cell within lateral_m of the line.
-  bool continuous(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double lateral_m) const {
+  bool contains(const Eigen::Vector2d& p) const { return cells_.count(key(p.x(), p.y())) > 0; }
+  // True when no stretch of a-b longer than max_gap_m lacks band cells within lateral_m of the
+  // line (what the sensor did not see leaves short gaps; an aisle across is wider).
+  bool continuous(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double lateral_m, double max_gap_m) const {
     const Eigen::Vector2d d = b - a;
     const double length = d.norm();
     if (length <= 0) return true;
     const Eigen::Vector2d dir = d / length, normal(-dir.y(), dir.x());
     const int steps = static_cast<int>(length / cell_m_);
     const int lateral_steps = static_cast<int>(std::ceil(lateral_m / cell_m_));
+    int missing = 0;
     for (int k = 1; k < steps; ++k) {
       bool seen = false;
       for (int l = -lateral_steps; l <= lateral_steps && !seen; ++l) {
         const Eigen::Vector2d p = a + dir * (k * cell_m_) + normal * (l * cell_m_);
         seen = cells_.count(key(p.x(), p.y())) > 0;
       }
-      if (!seen) return false;
+      missing = seen ? 0 : missing + 1;
+      if (missing * cell_m_ > max_gap_m) return false;
     }
     return true;
   }
@@ -238,7 +242,7 @@ RackGrouping group_racks(const std::vector<Pole>& poles, double axis_yaw, const 
       const double du = std::abs(d.dot(along(axis_yaw))), dv = std::abs(d.dot(across(axis_yaw)));
       if (du < link_along_m && dv < across_link_m) pole_sets.join(i, j);
       else if (du < options.max_bridge_m && dv < options.row_gap_m &&
-               band_cells.continuous(poles[i].xy_m, poles[j].xy_m, options.row_gap_m / 2)) {
+               band_cells.continuous(poles[i].xy_m, poles[j].xy_m, options.row_gap_m / 2, options.max_structure_gap_m)) {
         pole_sets.join(i, j);
       }
     }
@@ -310,8 +314,10 @@ std::optional<OptionError> ShelfOptions::Validate() const {
   if (auto e = require_positive("row_gap_m", row_gap_m)) return e;
   if (auto e = require_in_range("max_inferred_end_bays", max_inferred_end_bays, 0, 100)) return e;
   if (auto e = require_non_negative("max_bridge_m", max_bridge_m)) return e;
+  if (auto e = require_non_negative("max_structure_gap_m", max_structure_gap_m)) return e;
   if (auto e = require_in_range("common_spacing_share", common_spacing_share, 0.0, 1.0)) return e;
   if (auto e = require_non_negative("wall_clearance_m", wall_clearance_m)) return e;
+  if (auto e = require_in_range("blocked_face_share", blocked_face_share, 0.0, 1.0)) return e;
   if (auto e = require_in_range("snap_angle_rad", snap_angle_rad, 0.0, M_PI / 4)) return e;
   if (!(lattice.min_spacing_m > 0 && lattice.min_spacing_m < lattice.max_spacing_m)) {
     return OptionError{"lattice.min_spacing_m", "must be > 0 and below lattice.max_spacing_m"};
@@ -430,15 +436,22 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
   });
 
   // 4. Rows across, depth, accessible faces, bays and slots.
-  const auto points_beyond = [&](const Segment& s, double v_face, double sign, double u_lo, double u_hi) {
-    std::size_t n = 0;
-    for (const auto& p : pd.band) {
-      const Eigen::Vector2d d = p.head<2>().cast<double>() - s.origin_m;
-      const double u = d.dot(along(s.yaw_rad)), v = d.dot(across(s.yaw_rad));
-      const double beyond = (v - v_face) * sign;
-      if (u > u_lo && u < u_hi && beyond > 0.25 && beyond < options.wall_clearance_m) ++n;
+  // The share of a face's length with structure 0.25 m to wall_clearance_m beyond it: a wall there
+  // covers nearly all of it; clutter, people caught in the map and ghosts of a slightly misaligned
+  // pass cover patches.
+  const auto blocked_share = [&](const Segment& s, double v_face, double sign, double u_lo, double u_hi) {
+    const double cell = out.band_cell_m;
+    const int steps = std::max(1, static_cast<int>((u_hi - u_lo) / cell));
+    int covered = 0;
+    for (int k = 0; k < steps; ++k) {
+      const double u = u_lo + (k + 0.5) * (u_hi - u_lo) / steps;
+      bool seen = false;
+      for (double beyond = 0.25; beyond <= options.wall_clearance_m + 1e-9 && !seen; beyond += cell) {
+        seen = band_cells.contains(s.origin_m + along(s.yaw_rad) * u + across(s.yaw_rad) * (v_face + sign * beyond));
+      }
+      covered += seen;
     }
-    return n;
+    return static_cast<double>(covered) / steps;
   };
   const double max_depth = max_rack_depth(options);
   int rack_number = 0;
@@ -460,7 +473,7 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
       for (const Row* row : {&rows.front(), &rows.back()}) {
         const Eigen::Vector2d a = s.origin_m + along(s.yaw_rad) * lat.u(k_from) + across(s.yaw_rad) * row->v_m;
         const Eigen::Vector2d b = s.origin_m + along(s.yaw_rad) * lat.u(k_to) + across(s.yaw_rad) * row->v_m;
-        if (!band_cells.continuous(a, b, options.row_gap_m / 2)) return false;
+        if (!band_cells.continuous(a, b, options.row_gap_m / 2, 0.0)) return false;  // all of the bay
       }
       return true;
     };
@@ -491,19 +504,27 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
       double v_face;
       double sign;
       const char* side;
-      std::size_t blocked;
+      double blocked;  // share of the face's length
     };
     std::vector<Face> faces;
     for (const auto& [row, sign, side] : {std::tuple{&rows.back(), +1.0, "left"}, {&rows.front(), -1.0, "right"}}) {
       const double v_face = row->v_m + sign * options.pole_width_m / 2;
-      faces.push_back({v_face, sign, side, points_beyond(s, v_face, sign, u_lo, u_hi)});
+      faces.push_back({v_face, sign, side, blocked_share(s, v_face, sign, u_lo, u_hi)});
     }
-    const double open_limit = 20.0 * (u_hi - u_lo);  // ~ a few points per metre: clutter, not a wall
     std::vector<Face> open;
     for (const Face& f : faces) {
-      if (static_cast<double>(f.blocked) < open_limit) open.push_back(f);
+      if (f.blocked < options.blocked_face_share) open.push_back(f);
     }
-    if (!rack.double_sided && open.size() > 1) open = {faces[0].blocked <= faces[1].blocked ? faces[0] : faces[1]};
+    // A single rack has one open face, and a rack is there to be reached: the freer face stays
+    // open even when structure seems to run along both (ghosts of a misaligned pass in the map).
+    const Face& freer = faces[0].blocked <= faces[1].blocked ? faces[0] : faces[1];
+    if ((!rack.double_sided && open.size() != 1) || open.empty()) {
+      if (open.empty()) {
+        out.notes.push_back("rack " + rack.name + ": structure along both faces; the freer (" + freer.side + ", " +
+                            format_number(std::round(100 * freer.blocked)) + " % covered) taken as open");
+      }
+      open = {freer};
+    }
     for (const Face& f : open) {
       rack.accessible_sides.push_back(f.side);
       const double v_slot = f.v_face - f.sign * options.pallet_depth_m / 2;
@@ -528,7 +549,6 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
         }
       }
     }
-    if (open.empty()) out.notes.push_back("rack " + rack.name + ": both faces blocked, no slots");
     out.racks.push_back(std::move(rack));
   }
   return finish();
