@@ -16,20 +16,25 @@ struct Fit {
   std::size_t occupied = 0;
 };
 
-// The best phase for one spacing: each pole proposes itself as a lattice point. Score: lattice
-// points with a pole on them, less empty_penalty for each one without between the outermost
-// (a small spacing puts a lattice point near anything, but leaves most of them empty).
+// The best phase for one spacing: each pole proposes itself as a lattice point. Score: the poles
+// on the lattice (a frame seen in several rows counts each), less empty_penalty for each lattice
+// point without one between the outermost (a small spacing puts a lattice point near anything,
+// but leaves most of them empty).
 Fit best_phase(const std::vector<double>& u, double spacing, const BayLatticeOptions& o) {
   Fit best;
   best.spacing = spacing;
   for (double anchor : u) {
     std::set<long> occupied;
+    std::size_t on = 0;
     for (double x : u) {
       const double k = std::round((x - anchor) / spacing);
-      if (std::abs(x - anchor - k * spacing) <= o.tolerance_m) occupied.insert(static_cast<long>(k));
+      if (std::abs(x - anchor - k * spacing) <= o.tolerance_m) {
+        occupied.insert(static_cast<long>(k));
+        ++on;
+      }
     }
     const double span = static_cast<double>(*occupied.rbegin() - *occupied.begin() + 1);
-    const double score = static_cast<double>(occupied.size()) - o.empty_penalty * (span - static_cast<double>(occupied.size()));
+    const double score = static_cast<double>(on) - o.empty_penalty * (span - static_cast<double>(occupied.size()));
     if (score > best.score) {
       best.score = score;
       best.phase = anchor;

@@ -158,9 +158,11 @@ std::vector<Segment> split_too_deep(Segment s, const ShelfOptions& o, std::vecto
   std::sort(by_v.begin(), by_v.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<Row> rows;
   for (std::size_t k = 0; k < by_v.size(); ++k) {
-    if (k == 0 || by_v[k].first - by_v[k - 1].first > o.row_gap_m) rows.push_back({by_v[k].first, {}});
+    if (k == 0 || by_v[k].first - by_v[k - 1].first > o.row_gap_m) rows.push_back({0.0, {}});
     rows.back().poles.push_back(by_v[k].second);
+    rows.back().v += by_v[k].first;
   }
+  for (Row& r : rows) r.v /= static_cast<double>(r.poles.size());  // the mean, as the rack's rows are measured
   const double gap_m = 1.5 * o.pallet_depth_m;
   std::vector<Segment> pieces;
   std::vector<std::vector<Row>> pending = {rows};

@@ -3,7 +3,7 @@
 // regular lattice u_k = phase + k * spacing (one frame per bay), but a map shows only some of them
 // (goods and other racks hide poles) and some pole-like things that are not on it (goods edges, a
 // column or machine legs beside the rack). The lattice is the spacing and phase that put the most
-// lattice points with a pole within tolerance, less a penalty per lattice point left empty between
+// poles within tolerance of a lattice point, less a penalty per lattice point left empty between
 // the outermost ones (half the spacing fits every pole too, but leaves every other point empty; a
 // small spacing has a point near any pole-like thing). Spacing and phase are then refined by least
 // squares over the poles on the lattice.

@@ -24,7 +24,7 @@ namespace semmap::shelves {
 struct ShelfOptions {
   PoleOptions poles;              // floor, band, shape (r, t_l), m
   BayLatticeOptions lattice;      // spacing search and the tolerance of a pole on the lattice
-  double voxel_m = 0.05;          // the map is voxel-filtered to this first (0: not)
+  double voxel_m = 0.1;           // the map is voxel-filtered to this first (0: not): the resolution of semmap's map
   std::optional<double> aisle_width_m;   // w_a: the longest gap along a rack between seen poles; estimated when not given
   std::optional<double> pole_spacing_m;  // the bay length; estimated per rack when not given
   double pallet_along_m = 0.8;    // the pick-slot (pallet) size
