@@ -1,0 +1,105 @@
+// The shelf detector on small synthetic maps whose slots are known exactly: a floor, rack frames
+// of 0.1 m square poles and beams between them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "semmap/shelves/shelf_detector.hpp"
+
+namespace semmap::shelves {
+namespace {
+
+void add_box_surface(PointCloud& cloud, Eigen::Vector3d lo, Eigen::Vector3d hi, double step) {
+  for (double x = lo.x(); x <= hi.x() + 1e-9; x += step) {
+    for (double y = lo.y(); y <= hi.y() + 1e-9; y += step) {
+      for (double z = lo.z(); z <= hi.z() + 1e-9; z += step) {
+        const bool surface = std::abs(x - lo.x()) < step / 2 || std::abs(x - hi.x()) < step / 2 || std::abs(y - lo.y()) < step / 2 ||
+                             std::abs(y - hi.y()) < step / 2 || std::abs(z - lo.z()) < step / 2 || std::abs(z - hi.z()) < step / 2;
+        if (surface) cloud.points.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
+      }
+    }
+  }
+}
+
+// A double rack along x from x0: `bays` bays of `spacing_m`, rows at y0 +- (1.3, 0.15), 5 m tall
+// poles, beams at 1.5 and 3.0 m on the faces.
+void add_double_rack(PointCloud& cloud, double x0, double y0, int bays, double spacing_m) {
+  const double w = 0.1;
+  for (int k = 0; k <= bays; ++k) {
+    for (double v : {-1.3, -0.15, 0.15, 1.3}) {
+      const double x = x0 + k * spacing_m, y = y0 + v;
+      add_box_surface(cloud, {x - w / 2, y - w / 2, 0.0}, {x + w / 2, y + w / 2, 5.0}, 0.05);
+    }
+  }
+  for (int k = 0; k < bays; ++k) {
+    for (double v : {-1.3, 1.3}) {
+      for (double z : {1.5, 3.0}) {
+        add_box_surface(cloud, {x0 + k * spacing_m + w / 2, y0 + v - 0.05, z - 0.1}, {x0 + (k + 1) * spacing_m - w / 2, y0 + v + 0.05, z},
+                        0.1);
+      }
+    }
+  }
+}
+
+PointCloud warehouse_floor(double x1, double y1) {
+  PointCloud cloud;
+  cloud.frame_id = "map";
+  for (double x = -2; x <= x1; x += 0.1) {
+    for (double y = -4; y <= y1; y += 0.1) cloud.points.emplace_back(static_cast<float>(x), static_cast<float>(y), 0.0f);
+  }
+  return cloud;
+}
+
+TEST(ShelfDetectorSynthetic, PlacesTheSlotsOfTwoDoubleRacksBayByBay) {
+  PointCloud cloud = warehouse_floor(20, 12);
+  add_double_rack(cloud, 0.0, 0.0, 5, 3.0);   // 5 bays x 3 slots x 2 sides = 30
+  add_double_rack(cloud, 0.0, 5.6, 4, 3.0);   // aisle 2.9 m: 4 x 3 x 2 = 24
+  ShelfOptions options;
+  options.poles.shape.line_threshold = 0.75;
+  const ShelfDetection d = detect_shelves(cloud, options);
+  ASSERT_EQ(d.racks.size(), 2u);
+  EXPECT_EQ(d.slots.size(), 54u);
+  for (const auto& rack : d.racks) {
+    EXPECT_TRUE(rack.double_sided);
+    EXPECT_NEAR(rack.pole_spacing_m, 3.0, 0.01);
+    EXPECT_NEAR(std::remainder(rack.yaw_rad, M_PI), 0.0, 0.01);
+  }
+  // The first slot of the first rack's right side: bay 0 spans 0.05..2.95 m, three slots of
+  // 0.967 m; centred half a pallet depth in from the face at y = -1.35.
+  bool found = false;
+  for (const auto& s : d.slots) {
+    if (std::abs(s.center_m.x() - 0.05 - 2.9 / 6) < 0.05 && std::abs(s.center_m.y() - (-1.35 + 0.6)) < 0.05) found = true;
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST(ShelfDetectorSynthetic, AFloorWithoutPolesGivesNoSlotsAndSaysWhy) {
+  const ShelfDetection d = detect_shelves(warehouse_floor(10, 10), ShelfOptions{});
+  EXPECT_TRUE(d.slots.empty());
+  EXPECT_TRUE(d.racks.empty());
+  ASSERT_FALSE(d.notes.empty());
+  EXPECT_NE(d.notes.back().find("no poles found"), std::string::npos) << d.notes.back();
+}
+
+TEST(ShelfDetectorSynthetic, DropsAndCountsNonFinitePoints) {
+  PointCloud cloud = warehouse_floor(5, 5);
+  cloud.points.emplace_back(NAN, 0.0f, 0.0f);
+  cloud.points.emplace_back(0.0f, INFINITY, 0.0f);
+  const ShelfDetection d = detect_shelves(cloud, ShelfOptions{});
+  EXPECT_EQ(d.points_not_finite, 2u);
+  EXPECT_NE(d.notes.front().find("2 points with NaN"), std::string::npos);
+}
+
+TEST(ShelfDetectorSynthetic, RefusesOptionsNamingTheField) {
+  ShelfOptions options;
+  options.aisle_width_m = -1.0;
+  try {
+    detect_shelves(warehouse_floor(2, 2), options);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("aisle_width_m"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace semmap::shelves
