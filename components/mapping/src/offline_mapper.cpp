@@ -39,6 +39,7 @@ MappingOptions planar_laser_defaults() {
   o.graph.loop_closure.overlap_voxel_m = 0.2;
   o.graph.loop_closure.min_keyframe_separation = 30;
   o.graph.loop_closure.search_radius_m = 3.0;
+  o.graph.loop_closure.max_correction_m = 3.0;  // laser-only odometry of the CARMEN logs drifts metres between revisits
   o.map_voxel_m = 0.05;
   return o;
 }

@@ -40,7 +40,11 @@ struct LoopClosureOptions {
   // aisle (measured 0.36-0.43 there in the simulated Coop warehouse) and rejects mere proximity.
   double min_overlap = 0.3;
   double overlap_voxel_m = 0.5;     // m, voxel of that overlap test
-  double max_correction_m = 3.0;    // m, a larger jump is more likely a wrong match than drift
+  // m: a larger jump is more likely a wrong match than drift. Warehouse racks repeat every bay
+  // (1.8-3 m): a registration that slid by one bay looks as good as the right one, and 3 m let
+  // such loops through on coop_like (trajectory 1.1-2.4 m RMS off against 0.04 m without loop
+  // closure). 3D lidar odometry drifts far less than a bay between revisits.
+  double max_correction_m = 1.0;
   double max_correction_rad = 0.35; // rad (20 deg)
   // Floors on the loop edge's standard deviations (m, rad), as for odometry edges.
   double sigma_min_translation_m = 0.05;
