@@ -1,6 +1,8 @@
 #include "semmap/runtime/convert.hpp"
 
+#include <cmath>
 #include <cstring>
+#include <set>
 #include <stdexcept>
 
 namespace semmap::runtime {
@@ -173,6 +175,60 @@ OccupancyGrid from_msg(const msg::OccupancyGrid& in) {
     throw std::invalid_argument("occupancy grid from " + in.robot_id() + ": " + e->field + " " + e->rule);
   }
   return grid;
+}
+
+void to_msg(const std::vector<PickSlot>& slots, const std::string& robot_id, std::int64_t stamp_ns, msg::PickSlots& out) {
+  out.robot_id(robot_id);
+  out.header().stamp_ns(stamp_ns);
+  out.header().frame_id("map");
+  out.slots().resize(slots.size());
+  for (std::size_t i = 0; i < slots.size(); ++i) {
+    const PickSlot& s = slots[i];
+    msg::PickSlot& m = out.slots()[i];
+    m.id(s.id);
+    m.rack(s.rack);
+    m.side(s.side);
+    m.x(s.center_m.x());
+    m.y(s.center_m.y());
+    m.z(s.center_m.z());
+    m.yaw(s.yaw_rad);
+    m.along(s.along_m);
+    m.depth(s.depth_m);
+    m.in_production(s.in_production);
+    m.score(s.score);
+  }
+}
+
+std::vector<PickSlot> from_msg(const msg::PickSlots& in) {
+  const std::string from = "pick-slots from " + in.robot_id();
+  if (in.header().frame_id() != "map") {
+    throw std::invalid_argument(from + ": frame '" + in.header().frame_id() + "' (expected map)");
+  }
+  std::vector<PickSlot> slots;
+  slots.reserve(in.slots().size());
+  std::set<std::string> ids;
+  for (const msg::PickSlot& m : in.slots()) {
+    PickSlot s;
+    s.id = m.id();
+    s.rack = m.rack();
+    s.side = m.side();
+    s.center_m = Eigen::Vector3d(m.x(), m.y(), m.z());
+    s.yaw_rad = m.yaw();
+    s.along_m = m.along();
+    s.depth_m = m.depth();
+    s.in_production = m.in_production();
+    s.score = m.score();
+    // The rules of the pick-slot JSON, so that what arrives can always be written.
+    if (!s.center_m.allFinite() || !std::isfinite(s.yaw_rad) || !std::isfinite(s.score)) {
+      throw std::invalid_argument(from + ": slot '" + s.id + "' has a non-finite number");
+    }
+    if (!(s.along_m > 0.0) || !(s.depth_m > 0.0)) {
+      throw std::invalid_argument(from + ": slot '" + s.id + "' has an extent that is not > 0");
+    }
+    if (!ids.insert(s.id).second) throw std::invalid_argument(from + ": slot id '" + s.id + "' is there twice");
+    slots.push_back(std::move(s));
+  }
+  return slots;
 }
 
 }  // namespace semmap::runtime

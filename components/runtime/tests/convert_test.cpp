@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace semmap::runtime {
 namespace {
 
@@ -71,6 +73,58 @@ TEST(Convert, TrajectoryRoundTrip) {
     EXPECT_EQ(back[i].stamp_ns, t[i].stamp_ns);
     EXPECT_TRUE(back[i].T_frame_body.isApprox(t[i].T_frame_body, 1e-12));
   }
+}
+
+TEST(Convert, PickSlotsRoundTripIsExact) {
+  std::vector<PickSlot> slots(2);
+  slots[0].id = "R01-left-1";
+  slots[0].rack = "R01";
+  slots[0].side = "left";
+  slots[0].center_m = {1.25, -3.5, 0.0};
+  slots[0].yaw_rad = 0.3;
+  slots[0].score = 0.75;
+  slots[1].id = "R01-right-1";
+  slots[1].rack = "R01";
+  slots[1].side = "right";
+  slots[1].center_m = {2.0, 4.0, 0.125};
+  slots[1].along_m = 1.0;
+  slots[1].depth_m = 1.1;
+  slots[1].in_production = false;
+  msg::PickSlots m;
+  to_msg(slots, "robot3", 77, m);
+  EXPECT_EQ(m.robot_id(), "robot3");
+  EXPECT_EQ(m.header().stamp_ns(), 77);
+  EXPECT_EQ(m.header().frame_id(), "map");
+  const std::vector<PickSlot> back = from_msg(m);
+  ASSERT_EQ(back.size(), slots.size());
+  for (std::size_t i = 0; i < slots.size(); ++i) {
+    EXPECT_EQ(back[i].id, slots[i].id);
+    EXPECT_EQ(back[i].rack, slots[i].rack);
+    EXPECT_EQ(back[i].side, slots[i].side);
+    EXPECT_EQ(back[i].center_m, slots[i].center_m);
+    EXPECT_EQ(back[i].yaw_rad, slots[i].yaw_rad);
+    EXPECT_EQ(back[i].along_m, slots[i].along_m);
+    EXPECT_EQ(back[i].depth_m, slots[i].depth_m);
+    EXPECT_EQ(back[i].in_production, slots[i].in_production);
+    EXPECT_EQ(back[i].score, slots[i].score);
+  }
+}
+
+TEST(Convert, PickSlotsThatCouldNotBeWrittenAreRejected) {
+  std::vector<PickSlot> slots(1);
+  slots[0].id = "a";
+  msg::PickSlots m;
+  to_msg(slots, "r1", 1, m);
+  m.slots()[0].depth(0.0);
+  EXPECT_THROW(from_msg(m), std::invalid_argument);
+  to_msg({slots[0], slots[0]}, "r1", 1, m);
+  EXPECT_THROW(from_msg(m), std::invalid_argument) << "duplicate id";
+  to_msg(slots, "r1", 1, m);
+  m.slots()[0].x(std::nan(""));
+  EXPECT_THROW(from_msg(m), std::invalid_argument);
+  to_msg(slots, "r1", 1, m);
+  m.header().frame_id("odom");
+  EXPECT_THROW(from_msg(m), std::invalid_argument);
 }
 
 }  // namespace

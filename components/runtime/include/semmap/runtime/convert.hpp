@@ -3,16 +3,19 @@
 // keep a convert.hpp of their own beside their node.
 
 #include <string>
+#include <vector>
 
 #include <semmap/msg/Common.h>
 #include <semmap/msg/Keyframe.h>
 #include <semmap/msg/OccupancyGrid.h>
 #include <semmap/msg/Odometry.h>
+#include <semmap/msg/PickSlots.h>
 #include <semmap/msg/PointCloud.h>
 #include <semmap/msg/Trajectory.h>
 
 #include "semmap/core/keyframe.hpp"
 #include "semmap/core/occupancy_grid.hpp"
+#include "semmap/core/pick_slots.hpp"
 #include "semmap/core/point_cloud.hpp"
 #include "semmap/core/pose.hpp"
 
@@ -46,5 +49,12 @@ void to_msg(const OccupancyGrid& grid, const std::string& robot_id, std::int64_t
 // Throws std::invalid_argument when the message is inconsistent (cell count, a value above 100
 // that is not 255, a bad resolution): a peer's bug must not become a silently wrong map.
 OccupancyGrid from_msg(const msg::OccupancyGrid& grid);
+
+// Fills the slots and the header of `out` (frame "map"); version, site and racks are the
+// publisher's. PickSlot::bay does not travel (the JSON file has no bay either).
+void to_msg(const std::vector<PickSlot>& slots, const std::string& robot_id, std::int64_t stamp_ns, msg::PickSlots& out);
+// Throws std::invalid_argument when a slot could not be written to the pick-slot JSON (a
+// non-finite number, an extent that is not > 0, a duplicate id) or the frame is not "map".
+std::vector<PickSlot> from_msg(const msg::PickSlots& slots);
 
 }  // namespace semmap::runtime

@@ -1,6 +1,6 @@
 #pragma once
 // Every topic semmap uses, with the QoS profile it is published with. One topic carries all
-// robots: robot_id is the key of every type. docs/topics.md lists these with their types.
+// robots: robot_id is the key of every type. docs/architecture.md ("Topics and QoS") lists these with their types.
 
 #include <optional>
 #include <string>
@@ -31,6 +31,8 @@ inline const TopicSpec kPoses{"semmap/poses", "map"};
 inline const TopicSpec kMapCloud{"semmap/map_cloud", "map"};
 // The 2D navigation map of the occupancy component (semmap::msg::OccupancyGrid), map-like.
 inline const TopicSpec kOccupancy{"semmap/occupancy", "map"};
+// Racks and pick-slots of the shelves component (semmap::msg::PickSlots), map-like.
+inline const TopicSpec kPickSlots{"semmap/pick_slots", "map"};
 // People detected by a robot's detector (semmap::msg::PeopleDetections).
 inline const TopicSpec kPeople{"semmap/people", "stream"};
 // Component heartbeats (semmap::msg::Status), keyed by robot and component.
@@ -38,7 +40,7 @@ inline const TopicSpec kStatus{"semmap/status", "map"};
 }  // namespace topics
 
 // The IDL type a topic carries.
-enum class MessageKind { kPointCloud, kTrajectory, kKeyframe, kStatus, kOdometry, kPeople, kOccupancyGrid };
+enum class MessageKind { kPointCloud, kTrajectory, kKeyframe, kStatus, kOdometry, kPeople, kOccupancyGrid, kPickSlots };
 
 struct KnownTopic {
   TopicSpec spec;
@@ -56,7 +58,8 @@ inline std::vector<KnownTopic> known_topics() {
           {topics::kLidarOdometry, MessageKind::kOdometry},
           {topics::kPoses, MessageKind::kTrajectory},
           {topics::kMapCloud, MessageKind::kPointCloud},
-          {topics::kOccupancy, MessageKind::kOccupancyGrid}};
+          {topics::kOccupancy, MessageKind::kOccupancyGrid},
+          {topics::kPickSlots, MessageKind::kPickSlots}};
 }
 
 inline std::optional<KnownTopic> find_known_topic(const std::string& name) {
