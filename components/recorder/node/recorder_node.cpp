@@ -1,12 +1,14 @@
 // The recorder component: writes what arrives on the named topics to disk, per robot:
 // point clouds as PCD + index.csv, trajectories and keyframe poses as TUM, status as CSV, the
-// occupancy grid as map_server YAML + PGM (the latest) and one CSV line per version.
+// occupancy grid as map_server YAML + PGM (the latest) and one CSV line per version, pick-slots as
+// pick-slot JSON + GeoJSON (the latest) and one CSV line per version.
 #include "recorder_node.hpp"
 
 #include <semmap/msg/KeyframePubSubTypes.h>
 #include <semmap/msg/OccupancyGridPubSubTypes.h>
 #include <semmap/msg/OdometryPubSubTypes.h>
 #include <semmap/msg/PeoplePubSubTypes.h>
+#include <semmap/msg/PickSlotsPubSubTypes.h>
 #include <semmap/msg/PointCloudPubSubTypes.h>
 #include <semmap/msg/StatusPubSubTypes.h>
 #include <semmap/msg/TrajectoryPubSubTypes.h>
@@ -17,6 +19,7 @@
 #include <mutex>
 
 #include "semmap/core/map_server.hpp"
+#include "semmap/core/pick_slots.hpp"
 #include "semmap/core/tum.hpp"
 #include "semmap/recorder/cloud_log.hpp"
 #include "semmap/recorder/recorder_options.hpp"
@@ -136,6 +139,23 @@ class RecorderNode : public runtime::Component {
               },
               filter, on_error));
           break;
+        case runtime::MessageKind::kPickSlots:
+          slots_readers_.push_back(std::make_unique<runtime::Reader<msg::PickSlotsPubSubType>>(
+              context.participant, known.spec,
+              [this, name](const msg::PickSlots& m) {
+                const std::vector<PickSlot> slots = runtime::from_msg(m);
+                {
+                  std::lock_guard<std::mutex> lock(mutex_);
+                  write_pick_slots(robot_dir(m.robot_id()) + "/" + name + ".json", slots);  // map-like: the latest
+                }
+                text_log(m.robot_id(), name + ".csv", "stamp_ns,version,site,slots,racks")
+                    .append(std::to_string(m.header().stamp_ns()) + "," + std::to_string(m.version()) + ",\"" +
+                            csv_quoted(m.site()) + "\"," + std::to_string(slots.size()) + "," +
+                            std::to_string(m.racks().size()));
+                counters_.samples_in++;
+              },
+              filter, on_error));
+          break;
         case runtime::MessageKind::kStatus:
           status_readers_.push_back(std::make_unique<runtime::Reader<msg::StatusPubSubType>>(
               context.participant, known.spec,
@@ -167,6 +187,7 @@ class RecorderNode : public runtime::Component {
     odometry_readers_.clear();
     people_readers_.clear();
     grid_readers_.clear();
+    slots_readers_.clear();
     std::lock_guard<std::mutex> lock(mutex_);
     for (auto& [key, log] : cloud_logs_) log->flush();
     if (status_csv_.is_open()) status_csv_.flush();
@@ -223,6 +244,7 @@ class RecorderNode : public runtime::Component {
   std::vector<std::unique_ptr<runtime::Reader<msg::OdometryPubSubType>>> odometry_readers_;
   std::vector<std::unique_ptr<runtime::Reader<msg::PeopleDetectionsPubSubType>>> people_readers_;
   std::vector<std::unique_ptr<runtime::Reader<msg::OccupancyGridPubSubType>>> grid_readers_;
+  std::vector<std::unique_ptr<runtime::Reader<msg::PickSlotsPubSubType>>> slots_readers_;
 };
 
 }  // namespace
