@@ -62,7 +62,7 @@ TEST(BadInput, UnknownComponentTypeListsTheKnownOnes) {
   write_file(dir + "/c.yaml", "robots:\n  - id: r1\n    components:\n      - type: lidar_driver\n");
   const LauncherRun run = run_launcher({"--check", dir + "/c.yaml"}, dir);
   EXPECT_EQ(run.exit_code, 2);
-  EXPECT_NE(run.output.find("unknown component type 'lidar_driver' (known types: occupancy, odometry, player, pose_graph, recorder, sim)"), std::string::npos)
+  EXPECT_NE(run.output.find("unknown component type 'lidar_driver' (known types: occupancy, odometry, player, pose_graph, recorder, shelves, sim)"), std::string::npos)
       << run.output;
 }
 
@@ -75,6 +75,37 @@ TEST(BadInput, OccupancyBandUpsideDownIsNamedWithFileLineAndKey) {
   EXPECT_NE(run.output.find("h_min_m"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("must be below h_max_m (got h_min_m 2.5 m, h_max_m 2 m)"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find(dir + "/c.yaml:5"), std::string::npos) << run.output;
+  fs::remove_all(dir);
+}
+
+TEST(BadInput, ShelvesParamsAreNamedWithFileLineAndKey) {
+  const std::string dir = make_temp_dir("shelves_params");
+  // Inline site keys: the launch config's own line and key.
+  write_file(dir + "/inline.yaml",
+             "robots:\n  - id: r1\n    components:\n      - type: shelves\n        params:\n          name: test\n"
+             "          pallet: {along_m: -0.8, depth_m: 1.2}\n");
+  LauncherRun run = run_launcher({"--check", dir + "/inline.yaml"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.output, "semmap-launch: " + dir +
+                            "/inline.yaml:7: robots[0].components[0].params.pallet.along_m: must be > 0 (got -0.8)\n");
+  // A site profile, relative to the config file: both the launch config's key and the profile's.
+  fs::create_directories(dir + "/sites");
+  write_file(dir + "/sites/bad.yaml", "name: bad\npallet: {along_m: 0.8, depth_m: 1.2}\nradius: 0.3\n");
+  write_file(dir + "/site.yaml",
+             "robots:\n  - id: r1\n    components:\n      - type: shelves\n        params: {site: sites/bad.yaml}\n");
+  run = run_launcher({"--check", dir + "/site.yaml"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(line_count(run.output), 1u) << run.output;
+  EXPECT_NE(run.output.find(dir + "/site.yaml:5: robots[0].components[0].params.site: "), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("sites/bad.yaml:3: radius: unknown key"), std::string::npos) << run.output;
+  // The node's own params.
+  write_file(dir + "/period.yaml",
+             "robots:\n  - id: r1\n    components:\n      - type: shelves\n"
+             "        params: {site: sites/bad.yaml, period_s: -1}\n");
+  write_file(dir + "/sites/bad.yaml", "name: good\npallet: {along_m: 0.8, depth_m: 1.2}\n");
+  run = run_launcher({"--check", dir + "/period.yaml"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.output, "semmap-launch: " + dir + "/period.yaml:5: robots[0].components[0].params.period_s: must be >= 0 (got -1)\n");
   fs::remove_all(dir);
 }
 

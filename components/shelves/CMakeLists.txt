@@ -12,3 +12,4 @@ semmap_add_test(shelves_tests SOURCES tests/slot_evaluation_test.cpp tests/bay_l
 # Detection on the simulated warehouses (whole routes: a minute each; not in the sanitizer run).
 semmap_add_test(shelf_detector_tests SOURCES tests/shelf_detector_test.cpp LIBS semmap::shelves semmap::sim
   LABELS system TIMEOUT 600 COST 60)
+semmap_add_node(shelves SOURCES node/shelves_node.cpp)

@@ -5,6 +5,7 @@
 #include "occupancy_node.hpp"
 #include "pose_graph_node.hpp"
 #include "recorder_node.hpp"
+#include "shelves_node.hpp"
 #include "sim_node.hpp"
 
 namespace semmap::launcher {
@@ -17,6 +18,7 @@ runtime::ComponentRegistry builtin_components() {
   odometry::register_odometry_component(registry);
   pose_graph::register_pose_graph_component(registry);
   occupancy::register_occupancy_component(registry);
+  shelves::register_shelves_component(registry);
   return registry;
 }
 
