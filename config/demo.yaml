@@ -1,10 +1,11 @@
 # The README's main job: one simulated robot drives through the coop_like warehouse
 # (config/worlds/coop_like.yaml); its lidar odometry and pose graph map it (output/demo/map/:
 # keyframes.tum, keyframes/, graph.g2o, map.pcd), the occupancy component raytraces the keyframes
-# into the 2D navigation map (output/demo/occupancy/: occupancy.yaml + .pgm, occupancy.png), and a
-# recorder writes what is published to output/demo/: lidar scans, wheel odometry, people
-# detections, the ground-truth trajectory, the lidar odometry, the optimised poses, the map cloud
-# and the occupancy grid.
+# into the 2D navigation map (output/demo/occupancy/: occupancy.yaml + .pgm, occupancy.png), the
+# shelves component finds racks and pick-slots in the map cloud (output/demo/shelves/: slots.json
+# + .geojson, overlay.png), and a recorder writes what is published to output/demo/: lidar scans,
+# wheel odometry, people detections, the ground-truth trajectory, the lidar odometry, the
+# optimised poses, the map cloud, the occupancy grid and the pick-slots.
 # Everything stays on this machine (shared memory and UDP on 127.0.0.1).
 dds:
   domain_id: 0            # $SEMMAP_DOMAIN_ID overrides
@@ -36,6 +37,11 @@ robots:
         type: pose_graph
         params:
           out_dir: ../output/demo/map
+      - name: shelves
+        type: shelves
+        params:
+          site: sites/coop.yaml   # the profile of the coop_like world's warehouse
+          out_dir: ../output/demo/shelves
       - name: occupancy
         type: occupancy
         params:
@@ -53,3 +59,4 @@ robots:
             - {topic: semmap/poses}
             - {topic: semmap/map_cloud}
             - {topic: semmap/occupancy}
+            - {topic: semmap/pick_slots}

@@ -1,5 +1,5 @@
-// The mapping components under the launcher: sim -> odometry -> pose_graph, recorded, all real
-// processes over Fast DDS on the test's own domain.
+// The mapping components under the launcher: sim -> odometry -> pose_graph -> occupancy and
+// shelves, recorded, all real processes over Fast DDS on the test's own domain.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -11,6 +11,7 @@
 #include "semmap/core/map_keyframes.hpp"
 #include "semmap/core/map_server.hpp"
 #include "semmap/core/pcd.hpp"
+#include "semmap/core/pick_slots.hpp"
 #include "semmap/core/tum.hpp"
 #include "semmap/mapping/trajectory_metrics.hpp"
 
@@ -23,6 +24,7 @@ using namespace std::chrono_literals;
 TEST(MappingSystem, OdometryAndPoseGraphMapTheSimulatorsScans) {
   const std::string dir = make_temp_dir("mapping");
   const std::string world = std::string(SEMMAP_SOURCE_DIR) + "/config/worlds/coop_like.yaml";
+  const std::string site = std::string(SEMMAP_SOURCE_DIR) + "/config/sites/coop.yaml";
   write_file(dir + "/launch.yaml",
              "launch: {run_until_done: [robot1/sim], linger_s: 3}\n"
              "robots:\n"
@@ -40,6 +42,8 @@ TEST(MappingSystem, OdometryAndPoseGraphMapTheSimulatorsScans) {
              "        params: {wait_for_keyframe_readers: 3}\n"
              "      - type: pose_graph\n"
              "        params: {out_dir: " + dir + "/graph, map_period_s: 2}\n"
+             "      - type: shelves\n"
+             "        params: {site: " + site + ", period_s: 4, out_dir: " + dir + "/shelves}\n"
              "      - type: occupancy\n"
              "        params: {out_dir: " + dir + "/occupancy, publish_period_s: 0.5}\n"
              "      - type: recorder\n"
@@ -47,7 +51,7 @@ TEST(MappingSystem, OdometryAndPoseGraphMapTheSimulatorsScans) {
              "          out_dir: " + dir + "/out\n"
              "          topics: [{topic: semmap/keyframes, write_clouds: false}, {topic: semmap/odometry},\n"
              "                   {topic: semmap/poses}, {topic: semmap/map_cloud}, {topic: semmap/ground_truth},\n"
-             "                   {topic: semmap/occupancy}]\n");
+             "                   {topic: semmap/occupancy}, {topic: semmap/pick_slots}]\n");
   LaunchedProcess launcher({launcher_path(), dir + "/launch.yaml"}, unique_domain_id(), dir + "/launch.log");
   ASSERT_EQ(launcher.wait(150s), 0) << launcher.log();
 
@@ -102,6 +106,22 @@ TEST(MappingSystem, OdometryAndPoseGraphMapTheSimulatorsScans) {
   }
   EXPECT_GT(occupied, 300u);
   EXPECT_GT(free, 10000u);
+
+  // The shelves component published pick-slots (map QoS), versions counting up from 1; the
+  // recorder's copy of the last is what the component wrote on stop, from the final map.
+  const std::vector<std::string> slot_versions = csv_rows(dir + "/out/robot1/pick_slots.csv");
+  ASSERT_FALSE(slot_versions.empty()) << launcher.log();
+  EXPECT_NE(slot_versions.front().find(",1,\"coop\","), std::string::npos) << slot_versions.front();
+  const std::vector<PickSlot> slots_recorded = read_pick_slots(dir + "/out/robot1/pick_slots.json");
+  const std::vector<PickSlot> slots_on_stop = read_pick_slots(dir + "/shelves/slots.json");
+  EXPECT_FALSE(slots_on_stop.empty()) << "the first aisle's racks give pick-slots\n" << launcher.log();
+  ASSERT_EQ(slots_recorded.size(), slots_on_stop.size());
+  for (std::size_t i = 0; i < slots_on_stop.size(); ++i) {
+    EXPECT_EQ(slots_recorded[i].id, slots_on_stop[i].id);
+    EXPECT_NEAR((slots_recorded[i].center_m - slots_on_stop[i].center_m).norm(), 0.0, 1e-6) << slots_on_stop[i].id;
+  }
+  EXPECT_TRUE(fs::exists(dir + "/shelves/slots.geojson"));
+  EXPECT_GT(fs::file_size(dir + "/shelves/overlay.png"), 0u);
   fs::remove_all(dir);
 }
 
