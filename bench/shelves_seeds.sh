@@ -11,7 +11,7 @@ work=${1:-/tmp/shelves_seeds}
 shift || true
 seeds=("$@")
 [ ${#seeds[@]} -eq 0 ] && seeds=(0 2 3)
-semmap=build/bin/semmap
+semmap=${SEMMAP:-build/bin/semmap}  # SEMMAP=path: another build
 declare -A site=([orkla_like]=config/sites/orkla.yaml [coop_like]=config/sites/coop.yaml)
 echo "| world | seed | cloud | racks | TP | FP | FN | F1 | detection s |"
 echo "|---|---|---|---|---|---|---|---|---|"

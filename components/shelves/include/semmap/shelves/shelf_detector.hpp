@@ -35,7 +35,7 @@ struct ShelfOptions {
   int min_rack_poles = 4;         // fewer: too small to be a rack
   double row_gap_m = 0.35;        // poles within this across the rack form one row
   int max_inferred_end_bays = 2;  // bays added at a rack's end where its structure runs on past the last pole seen
-  double common_spacing_share = 0.7;  // a rack takes the warehouse's common spacing when it explains this share
+  double common_spacing_share = 0.5;  // a rack takes the warehouse's common spacing when it explains this share
                                       // of the poles its own best spacing does
   double max_structure_gap_m = 1.0;  // "runs on": no stretch longer than this without structure (an aisle is wider)
   double max_bridge_m = 12.0;     // poles of one row further apart than w_a still link, up to this, where the
