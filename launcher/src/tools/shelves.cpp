@@ -46,9 +46,10 @@ int run_shelves(const ShelvesArgs& args) {
   write_pick_slots(args.out_path, slots);
   if (!args.png_path.empty()) shelves::write_shelves_png(args.png_path, d, slots, args.png_size);
 
-  std::printf("%zu racks, %zu pick-slots; %zu poles (%zu pole points of %zu in the band), pole spacing %.2f m, aisle width %.2f m; %.2f s\n",
-              d.racks.size(), slots.size(), d.poles, d.pole_points, d.points_in_band, d.pole_spacing_m, d.aisle_width_m,
-              d.time_ms / 1000.0);
+  std::printf("%zu racks, %zu pick-slots; %zu poles (%zu pole points of %zu in the band), pole spacing %.2f m%s, w_a %.2f m%s; %.2f s\n",
+              d.racks.size(), slots.size(), d.poles, d.pole_points, d.points_in_band, d.pole_spacing_m,
+              site.options.pole_spacing_m ? "" : " (estimated)", d.aisle_width_m,
+              site.options.aisle_width_m ? "" : " (estimated)", d.time_ms / 1000.0);
   for (const auto& rack : d.racks) {
     std::printf("  %s at (%.2f, %.2f) m, yaw %.1f deg, %.2f x %.2f m, %s, open %s, %d bays of %.2f m, %zu poles\n", rack.name.c_str(),
                 rack.center_m.x(), rack.center_m.y(), rack.yaw_rad * 180.0 / M_PI, rack.length_m, rack.depth_m,
