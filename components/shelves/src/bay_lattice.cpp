@@ -20,25 +20,29 @@ struct Fit {
 // on the lattice (a frame seen in several rows counts each), less empty_penalty for each lattice
 // point without one between the outermost (a small spacing puts a lattice point near anything,
 // but leaves most of them empty).
-Fit best_phase(const std::vector<double>& u, double spacing, const BayLatticeOptions& o) {
+// u_sorted: ascending, so that the lattice index k of the poles on it never decreases and the
+// distinct lattice points are counted without a set (this runs ~600 spacings x n^2 per rack).
+Fit best_phase(const std::vector<double>& u_sorted, double spacing, const BayLatticeOptions& o) {
   Fit best;
   best.spacing = spacing;
-  for (double anchor : u) {
-    std::set<long> occupied;
-    std::size_t on = 0;
-    for (double x : u) {
+  for (double anchor : u_sorted) {
+    std::size_t on = 0, occupied = 0;
+    long first = 0, last = 0;
+    for (double x : u_sorted) {
       const double k = std::round((x - anchor) / spacing);
-      if (std::abs(x - anchor - k * spacing) <= o.tolerance_m) {
-        occupied.insert(static_cast<long>(k));
-        ++on;
-      }
+      if (std::abs(x - anchor - k * spacing) > o.tolerance_m) continue;
+      const auto ki = static_cast<long>(k);
+      if (on == 0) first = ki;
+      if (on == 0 || ki != last) ++occupied;
+      last = ki;
+      ++on;
     }
-    const double span = static_cast<double>(*occupied.rbegin() - *occupied.begin() + 1);
-    const double score = static_cast<double>(on) - o.empty_penalty * (span - static_cast<double>(occupied.size()));
+    const double span = static_cast<double>(last - first + 1);
+    const double score = static_cast<double>(on) - o.empty_penalty * (span - static_cast<double>(occupied));
     if (score > best.score) {
       best.score = score;
       best.phase = anchor;
-      best.occupied = occupied.size();
+      best.occupied = occupied;
     }
   }
   return best;
@@ -49,11 +53,13 @@ Fit best_phase(const std::vector<double>& u, double spacing, const BayLatticeOpt
 std::optional<BayLattice> fit_bay_lattice(const std::vector<double>& u, const BayLatticeOptions& o,
                                           std::optional<double> fixed_spacing_m) {
   if (u.size() < 2) return std::nullopt;
+  std::vector<double> u_sorted = u;
+  std::sort(u_sorted.begin(), u_sorted.end());
   std::vector<Fit> fits;
   if (fixed_spacing_m) {
-    fits.push_back(best_phase(u, *fixed_spacing_m, o));
+    fits.push_back(best_phase(u_sorted, *fixed_spacing_m, o));
   } else {
-    for (double s = o.min_spacing_m; s <= o.max_spacing_m + 1e-9; s += o.step_m) fits.push_back(best_phase(u, s, o));
+    for (double s = o.min_spacing_m; s <= o.max_spacing_m + 1e-9; s += o.step_m) fits.push_back(best_phase(u_sorted, s, o));
   }
   // The best score; on a tie the larger spacing (a run of neighbouring steps ties within the
   // tolerance: least squares below settles the spacing).
