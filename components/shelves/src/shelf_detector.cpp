@@ -149,42 +149,42 @@ double max_rack_depth(const ShelfOptions& o) { return 2 * o.pallet_depth_m + 0.8
 // people, goods edges in the aisle): its rows, weakest first, are dropped until the rest falls
 // apart at gaps a rack's rows never have (1.5 pallet depths) into pieces no deeper than a rack.
 std::vector<Segment> split_too_deep(Segment s, const ShelfOptions& o, std::vector<Eigen::Vector2d>& dropped) {
-  struct Row {
+  struct PoleRow {
     double v = 0;
     std::vector<Eigen::Vector2d> poles;
   };
   std::vector<std::pair<double, Eigen::Vector2d>> by_v;
   for (const auto& p : s.poles_m) by_v.push_back({(p - s.origin_m).dot(across(s.yaw_rad)), p});
   std::sort(by_v.begin(), by_v.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<Row> rows;
+  std::vector<PoleRow> rows;
   for (std::size_t k = 0; k < by_v.size(); ++k) {
     if (k == 0 || by_v[k].first - by_v[k - 1].first > o.row_gap_m) rows.push_back({0.0, {}});
     rows.back().poles.push_back(by_v[k].second);
     rows.back().v += by_v[k].first;
   }
-  for (Row& r : rows) r.v /= static_cast<double>(r.poles.size());  // the mean, as the rack's rows are measured
+  for (PoleRow& r : rows) r.v /= static_cast<double>(r.poles.size());  // the mean, as the rack's rows are measured
   const double gap_m = 1.5 * o.pallet_depth_m;
   std::vector<Segment> pieces;
-  std::vector<std::vector<Row>> pending = {rows};
+  std::vector<std::vector<PoleRow>> pending = {rows};
   while (!pending.empty()) {
-    std::vector<Row> group = std::move(pending.back());
+    std::vector<PoleRow> group = std::move(pending.back());
     pending.pop_back();
     if (group.empty()) continue;
     const double depth = group.back().v - group.front().v + o.pole_width_m;
     std::size_t count = 0;
-    for (const Row& r : group) count += r.poles.size();
+    for (const PoleRow& r : group) count += r.poles.size();
     if (depth <= max_rack_depth(o) || group.size() == 1) {
       Segment piece{{}, s.yaw_rad, s.origin_m};
-      for (const Row& r : group) piece.poles_m.insert(piece.poles_m.end(), r.poles.begin(), r.poles.end());
+      for (const PoleRow& r : group) piece.poles_m.insert(piece.poles_m.end(), r.poles.begin(), r.poles.end());
       if (static_cast<int>(count) >= o.min_rack_poles) pieces.push_back(std::move(piece));
       else dropped.insert(dropped.end(), piece.poles_m.begin(), piece.poles_m.end());
       continue;
     }
     const auto weakest = std::min_element(group.begin(), group.end(),
-                                          [](const Row& a, const Row& b) { return a.poles.size() < b.poles.size(); });
+                                          [](const PoleRow& a, const PoleRow& b) { return a.poles.size() < b.poles.size(); });
     dropped.insert(dropped.end(), weakest->poles.begin(), weakest->poles.end());
     group.erase(weakest);
-    std::vector<Row> chunk;
+    std::vector<PoleRow> chunk;
     for (std::size_t k = 0; k < group.size(); ++k) {
       if (k > 0 && group[k].v - group[k - 1].v >= gap_m) {
         pending.push_back(std::move(chunk));
