@@ -5,22 +5,18 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
-#include <unordered_set>
 
 #include <Eigen/Eigenvalues>
 
 #include "semmap/core/cloud_filters.hpp"
 #include "semmap/core/format.hpp"
+#include "semmap/shelves/band_cells.hpp"
 #include "semmap/shelves/disjoint_sets.hpp"
+#include "semmap/shelves/pole_directions.hpp"
 
 namespace semmap::shelves {
 namespace {
 
-double wrap_half_pi(double yaw) {  // a line's direction: (-pi/2, pi/2]
-  while (yaw > M_PI / 2) yaw -= M_PI;
-  while (yaw <= -M_PI / 2) yaw += M_PI;
-  return yaw;
-}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -30,89 +26,6 @@ double median(std::vector<double> v) {
 
 Eigen::Vector2d along(double yaw) { return {std::cos(yaw), std::sin(yaw)}; }
 Eigen::Vector2d across(double yaw) { return {-std::sin(yaw), std::cos(yaw)}; }
-
-// The warehouse's dominant direction: the mode of the directions between nearby poles (1 degree
-// bins, mod 180, smoothed over three bins). Rack poles line up along their racks far more often
-// than in any other direction.
-double dominant_direction(const std::vector<Pole>& poles, double max_pair_m) {
-  std::vector<double> histogram(180, 0.0);
-  for (std::size_t i = 0; i < poles.size(); ++i) {
-    for (std::size_t j = i + 1; j < poles.size(); ++j) {
-      const Eigen::Vector2d d = poles[j].xy_m - poles[i].xy_m;
-      if (d.norm() > max_pair_m || d.norm() < 0.3) continue;
-      double a = std::atan2(d.y(), d.x()) * 180.0 / M_PI;
-      if (a < 0) a += 180.0;
-      histogram[static_cast<std::size_t>(a) % 180] += 1.0;
-    }
-  }
-  std::size_t peak = 0;
-  double best = -1;
-  for (std::size_t b = 0; b < 180; ++b) {
-    const double smoothed = histogram[(b + 179) % 180] + 2 * histogram[b] + histogram[(b + 1) % 180];
-    if (smoothed > best) {
-      best = smoothed;
-      peak = b;
-    }
-  }
-  // Refined below the bin: the mean direction of the pairs within a bin and a half of the peak
-  // (half a degree is 0.4 m at the end of a 50 m rack).
-  // A few rounds, each window centred on the last mean.
-  double direction = (static_cast<double>(peak) + 0.5) * M_PI / 180.0;
-  for (int round = 0; round < 4; ++round) {
-    double sum = 0, n = 0;
-    for (std::size_t i = 0; i < poles.size(); ++i) {
-      for (std::size_t j = i + 1; j < poles.size(); ++j) {
-        const Eigen::Vector2d d = poles[j].xy_m - poles[i].xy_m;
-        if (d.norm() > max_pair_m || d.norm() < 0.3) continue;
-        const double offset = wrap_half_pi(std::atan2(d.y(), d.x()) - direction);
-        if (std::abs(offset) <= 1.5 * M_PI / 180.0) {
-          sum += offset;
-          n += 1;
-        }
-      }
-    }
-    if (n > 0) direction += sum / n;
-  }
-  return wrap_half_pi(direction);
-}
-
-// The top view of the band as a set of cells, to ask whether structure runs on between two points.
-class BandCells {
- public:
-  BandCells(const std::vector<Eigen::Vector2f>& centres_m, double cell_m) : cell_m_(cell_m) {
-    for (const auto& c : centres_m) cells_.insert(key(c.x(), c.y()));
-  }
-  bool contains(const Eigen::Vector2d& p) const { return cells_.count(key(p.x(), p.y())) > 0; }
-  // True when no stretch of a-b longer than max_gap_m lacks band cells within lateral_m of the
-  // line (what the sensor did not see leaves short gaps; an aisle across is wider).
-  bool continuous(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double lateral_m, double max_gap_m) const {
-    const Eigen::Vector2d d = b - a;
-    const double length = d.norm();
-    if (length <= 0) return true;
-    const Eigen::Vector2d dir = d / length, normal(-dir.y(), dir.x());
-    const int steps = static_cast<int>(length / cell_m_);
-    const int lateral_steps = static_cast<int>(std::ceil(lateral_m / cell_m_));
-    int missing = 0;
-    for (int k = 1; k < steps; ++k) {
-      bool seen = false;
-      for (int l = -lateral_steps; l <= lateral_steps && !seen; ++l) {
-        const Eigen::Vector2d p = a + dir * (k * cell_m_) + normal * (l * cell_m_);
-        seen = cells_.count(key(p.x(), p.y())) > 0;
-      }
-      missing = seen ? 0 : missing + 1;
-      if (missing * cell_m_ > max_gap_m) return false;
-    }
-    return true;
-  }
-
- private:
-  std::uint64_t key(double x, double y) const {
-    const auto cx = static_cast<std::int32_t>(std::floor(x / cell_m_)), cy = static_cast<std::int32_t>(std::floor(y / cell_m_));
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) << 32) | static_cast<std::uint32_t>(cy);
-  }
-  double cell_m_;
-  std::unordered_set<std::uint64_t> cells_;
-};
 
 struct Row {
   double v_m = 0.0;
@@ -393,7 +306,7 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
   //    bay holds at least one pallet with the clearance racking standards ask for on each side
   //    (FEM 10.3.01: 75 mm); without that floor, the gaps between pallets side by side, which
   //    the pallets' edges outline like poles, would pass for bays a third as long.
-  const double dominant_yaw = dominant_direction(poles, options.lattice.max_spacing_m);
+  const double dominant_yaw = dominant_pole_direction(poles, options.lattice.max_spacing_m);
   const BandCells band_cells(out.band_cells_m, out.band_cell_m);
   BayLatticeOptions lattice_options = options.lattice;
   lattice_options.min_spacing_m = std::max(lattice_options.min_spacing_m,
