@@ -1,0 +1,240 @@
+#include "semmap/storage/storage_finder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <utility>
+#include <stdexcept>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace semmap::storage {
+
+std::optional<OptionError> StorageOptions::Validate() const {
+  if (auto e = require_positive("pallet_length_m", pallet_length_m)) return e;
+  if (auto e = require_positive("pallet_width_m", pallet_width_m)) return e;
+  if (auto e = require_non_negative("clearance_m", clearance_m)) return e;
+  if (auto e = require_in_range("busy_share", busy_share, 0.0, 1.0)) return e;
+  if (auto e = require_non_negative("slot_access_m", slot_access_m)) return e;
+  if (auto e = require_non_negative("min_region_area_m2", min_region_area_m2)) return e;
+  for (double v : {pallet_length_m, pallet_width_m, clearance_m, slot_access_m, min_region_area_m2}) {
+    if (!std::isfinite(v)) return OptionError{"pallet_length_m", "every length must be finite"};
+  }
+  return std::nullopt;
+}
+
+double StorageOptions::pallet_half_diagonal_m() const { return 0.5 * std::hypot(pallet_length_m, pallet_width_m); }
+
+namespace {
+
+bool is_free(std::int8_t cell) { return cell >= 0 && cell < 65; }
+
+// Calls visit(index) for every cell whose centre lies in the oriented rectangle (map frame).
+template <class Visit>
+void for_cells_in_rectangle(const OccupancyGrid& grid, const Eigen::Vector2d& center_m, double yaw_rad,
+                            double half_along_m, double half_across_m, Visit&& visit) {
+  const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+  // The grid may be rotated: scan the cells under the rectangle's bounding circle, in grid axes.
+  const double gc = std::cos(grid.origin_yaw_rad), gs = std::sin(grid.origin_yaw_rad);
+  const Eigen::Vector2d d = center_m - Eigen::Vector2d(grid.origin_x_m, grid.origin_y_m);
+  const double gx = (gc * d.x() + gs * d.y()) / grid.resolution_m, gy = (-gs * d.x() + gc * d.y()) / grid.resolution_m;
+  const double r_cells = std::hypot(half_along_m, half_across_m) / grid.resolution_m + 1;
+  const int x0 = std::max(0, static_cast<int>(std::floor(gx - r_cells)));
+  const int x1 = std::min(grid.width - 1, static_cast<int>(std::ceil(gx + r_cells)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(gy - r_cells)));
+  const int y1 = std::min(grid.height - 1, static_cast<int>(std::ceil(gy + r_cells)));
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      const Eigen::Vector2d p = grid.cell_centre_m(x, y) - center_m;
+      const double u = c * p.x() + s * p.y(), v = -s * p.x() + c * p.y();
+      if (std::abs(u) <= half_along_m && std::abs(v) <= half_across_m) visit(grid.index(x, y));
+    }
+  }
+}
+
+// Distance (m) from each cell centre to the nearest cell centre where `zero_where` is 1, with
+// everything outside the grid counting as such a cell.
+cv::Mat distance_to(const OccupancyGrid& grid, const std::vector<std::uint8_t>& zero_where, bool outside_counts) {
+  cv::Mat src(grid.height + 2, grid.width + 2, CV_8U, cv::Scalar(outside_counts ? 0 : 255));
+  for (int y = 0; y < grid.height; ++y) {
+    for (int x = 0; x < grid.width; ++x) src.at<std::uint8_t>(y + 1, x + 1) = zero_where[grid.index(x, y)] ? 0 : 255;
+  }
+  cv::Mat dist;
+  cv::distanceTransform(src, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  return dist(cv::Rect(1, 1, grid.width, grid.height)) * static_cast<float>(grid.resolution_m);
+}
+
+// The region's outer boundary through the centres of its boundary cells (holes are not in it).
+std::vector<Eigen::Vector2d> region_polygon(const OccupancyGrid& grid, const cv::Mat& labels, int label,
+                                            const cv::Rect& bounds) {
+  const cv::Mat mask = labels(bounds) == label;
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, bounds.tl());
+  if (contours.empty()) return {};
+  const auto largest = std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) {
+    return std::abs(cv::contourArea(a)) < std::abs(cv::contourArea(b));
+  });
+  std::vector<cv::Point> simplified;
+  cv::approxPolyDP(*largest, simplified, 0.7, true);
+  std::vector<Eigen::Vector2d> polygon;
+  for (const cv::Point& p : simplified) polygon.push_back(grid.cell_centre_m(p.x, p.y));
+  double twice_area = 0;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[(i + 1) % polygon.size()];
+    twice_area += a.x() * b.y() - b.x() * a.y();
+  }
+  if (twice_area < 0) std::reverse(polygon.begin(), polygon.end());
+  return polygon;
+}
+
+}  // namespace
+
+StorageResult find_storage(const OccupancyGrid& decluttered, const std::optional<FlowInput>& flow,
+                           const std::vector<PickSlot>& pick_slots, const StorageOptions& options) {
+  if (auto e = options.Validate()) throw std::invalid_argument("storage options: " + e->field + " " + e->rule);
+  if (auto e = decluttered.Validate()) throw std::invalid_argument("storage map: " + e->field + " " + e->rule);
+  if (flow && !(std::isfinite(flow->cell_m) && flow->cell_m > 0)) {
+    throw std::invalid_argument("storage flow: cell_m must be finite and > 0");
+  }
+  StorageResult result;
+  result.grid = decluttered;
+  result.grid.cells.clear();
+  const std::size_t n = decluttered.cells.size();
+  const double cell_area_m2 = decluttered.resolution_m * decluttered.resolution_m;
+  result.storage.assign(n, 0);
+  result.busy.assign(n, 0);
+
+  std::size_t traversable = 0;
+  for (std::int8_t c : decluttered.cells) traversable += is_free(c) ? 1 : 0;
+  result.traversable_area_m2 = static_cast<double>(traversable) * cell_area_m2;
+  if (traversable == 0) {
+    result.status = StorageStatus::kNoTraversableCells;
+    result.notes.push_back("the map has no free cell: no storage can be suggested");
+    return result;
+  }
+
+  // Busy: each traversable cell takes the intensity of the flow location whose square covers it.
+  if (flow) {
+    result.used_flow = true;
+    std::vector<double> intensity(n, 0.0);
+    const double half_m = flow->cell_m / 2;
+    for (const FlowIntensity& location : flow->locations) {
+      if (!(location.intensity > 0) || !location.position_m.allFinite()) continue;
+      // The flow map's cells are axis-aligned squares in the map frame.
+      for_cells_in_rectangle(decluttered, location.position_m, 0.0, half_m, half_m, [&](std::size_t i) {
+        intensity[i] = std::max(intensity[i], location.intensity);
+      });
+    }
+    std::vector<double> ranked;
+    ranked.reserve(traversable);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (is_free(decluttered.cells[i])) ranked.push_back(intensity[i]);
+    }
+    const std::size_t busy_cells = static_cast<std::size_t>(std::ceil(options.busy_share * static_cast<double>(ranked.size())));
+    if (busy_cells > 0) {
+      std::nth_element(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(busy_cells - 1), ranked.end(),
+                       std::greater<>());
+      result.busy_intensity_threshold = ranked[busy_cells - 1];
+      if (result.busy_intensity_threshold <= 0) {
+        // Fewer cells than the share saw anybody: every cell that did is busy.
+        double lowest_seen = 0;
+        for (double v : ranked) {
+          if (v > 0 && (lowest_seen == 0 || v < lowest_seen)) lowest_seen = v;
+        }
+        result.busy_intensity_threshold = lowest_seen;
+      }
+    }
+    // Cells with no observation are never busy, whatever the share.
+    const double threshold = result.busy_intensity_threshold;
+    if (busy_cells > 0 && threshold > 0) {
+      std::size_t busy = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (is_free(decluttered.cells[i]) && intensity[i] >= threshold) {
+          result.busy[i] = 1;
+          ++busy;
+        }
+      }
+      result.busy_area_m2 = static_cast<double>(busy) * cell_area_m2;
+      for (const FlowIntensity& location : flow->locations) {
+        if (location.intensity >= threshold && location.position_m.allFinite()) {
+          result.busy_locations_m.push_back(location.position_m);
+        }
+      }
+    }
+    if (flow->locations.empty()) result.notes.push_back("the flow map has no locations: traversability alone is used");
+  } else {
+    result.notes.push_back("no flow data: storage from traversability alone (people's paths are not avoided)");
+  }
+
+  std::vector<std::uint8_t> blocked(n, 0);
+  for (std::size_t i = 0; i < n; ++i) blocked[i] = (!is_free(decluttered.cells[i]) || result.busy[i]) ? 1 : 0;
+  for (const PickSlot& slot : pick_slots) {
+    // The slot and the aisle on both of its long sides (the rack side is occupied anyway).
+    for_cells_in_rectangle(decluttered, slot.center_m.head<2>(), slot.yaw_rad, slot.along_m / 2,
+                           slot.depth_m / 2 + options.slot_access_m, [&](std::size_t i) { blocked[i] = 1; });
+  }
+
+  // Centres: a pallet in any orientation with clearance around it. Cell distances are centre to
+  // centre; the free floor between a blocked cell's edge and this centre is half a cell less.
+  const double reach_m = options.clearance_m + options.pallet_half_diagonal_m();
+  const cv::Mat to_blocked = distance_to(decluttered, blocked, true);
+  std::vector<std::uint8_t> centres(n, 0);
+  bool any_centre = false;
+  for (int y = 0; y < decluttered.height; ++y) {
+    for (int x = 0; x < decluttered.width; ++x) {
+      if (to_blocked.at<float>(y, x) - 0.5 * decluttered.resolution_m >= reach_m) {
+        centres[decluttered.index(x, y)] = 1;
+        any_centre = true;
+      }
+    }
+  }
+  if (!any_centre) {
+    result.notes.push_back("no free place fits a pallet with the clearance asked for");
+    return result;
+  }
+  const cv::Mat to_centre = distance_to(decluttered, centres, false);
+  cv::Mat storage_image(decluttered.height, decluttered.width, CV_8U, cv::Scalar(0));
+  for (int y = 0; y < decluttered.height; ++y) {
+    for (int x = 0; x < decluttered.width; ++x) {
+      if (to_centre.at<float>(y, x) <= options.pallet_half_diagonal_m()) storage_image.at<std::uint8_t>(y, x) = 255;
+    }
+  }
+
+  cv::Mat labels, stats, centroids;
+  const int count = cv::connectedComponentsWithStats(storage_image, labels, stats, centroids, 8, CV_32S);
+  std::vector<StorageRegion> regions;
+  std::vector<std::uint8_t> kept(static_cast<std::size_t>(count), 0);
+  for (int label = 1; label < count; ++label) {
+    const int cells = stats.at<int>(label, cv::CC_STAT_AREA);
+    const double area_m2 = cells * cell_area_m2;
+    if (area_m2 < options.min_region_area_m2) continue;
+    StorageRegion region;
+    region.cells = cells;
+    region.area_m2 = area_m2;
+    region.centroid_m = decluttered.cell_centre_m(0, 0) +
+                        (decluttered.cell_centre_m(1, 0) - decluttered.cell_centre_m(0, 0)) * (centroids.at<double>(label, 0)) +
+                        (decluttered.cell_centre_m(0, 1) - decluttered.cell_centre_m(0, 0)) * (centroids.at<double>(label, 1));
+    const cv::Rect bounds(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
+                          stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
+    region.polygon_m = region_polygon(decluttered, labels, label, bounds);
+    region.id = label;  // renumbered below
+    regions.push_back(std::move(region));
+    kept[static_cast<std::size_t>(label)] = 1;
+  }
+  for (int y = 0; y < decluttered.height; ++y) {
+    for (int x = 0; x < decluttered.width; ++x) {
+      result.storage[decluttered.index(x, y)] = kept[static_cast<std::size_t>(labels.at<int>(y, x))];
+    }
+  }
+  std::stable_sort(regions.begin(), regions.end(), [](const StorageRegion& a, const StorageRegion& b) { return a.cells > b.cells; });
+  for (std::size_t i = 0; i < regions.size(); ++i) regions[i].id = static_cast<int>(i) + 1;
+  result.regions = std::move(regions);
+  std::size_t storage_cells = 0;
+  for (std::uint8_t s : result.storage) storage_cells += s;
+  result.storage_area_m2 = static_cast<double>(storage_cells) * cell_area_m2;
+  return result;
+}
+
+}  // namespace semmap::storage
