@@ -37,7 +37,16 @@ std::ofstream open_or_throw(const std::string& path) {
 
 }  // namespace
 
-OccupancyGrid true_occupancy(const BuiltWorld& world, double resolution_m, double h_min_m, double h_max_m) {
+bool in_layer(const BuiltWorld& world, std::size_t box_index, TrueLayer layer) {
+  if (layer == TrueLayer::kAll) return true;
+  if (box_index < world.structure_boxes_begin) return layer == TrueLayer::kStructure;
+  const std::string& kind = world.world.structures.at(box_index - world.structure_boxes_begin).kind;
+  if (kind == "pole_like") return false;
+  return (kind == "wall") == (layer == TrueLayer::kStructure);
+}
+
+OccupancyGrid true_occupancy(const BuiltWorld& world, double resolution_m, double h_min_m, double h_max_m,
+                             TrueLayer layer) {
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = Eigen::Vector2d::Constant(-INFINITY);
   for (const Hall& hall : world.world.halls) {
     lo = lo.cwiseMin(hall.min_m - Eigen::Vector2d::Constant(hall.wall_thickness_m));
@@ -60,9 +69,10 @@ OccupancyGrid true_occupancy(const BuiltWorld& world, double resolution_m, doubl
       }
     }
   }
-  for (const Box& box : world.boxes) {
+  for (std::size_t i = 0; i < world.boxes.size(); ++i) {
+    const Box& box = world.boxes[i];
     const double z0 = box.center_m.z() - box.half_size_m.z(), z1 = box.center_m.z() + box.half_size_m.z();
-    if (z1 <= h_min_m || z0 >= h_max_m) continue;
+    if (z1 <= h_min_m || z0 >= h_max_m || !in_layer(world, i, layer)) continue;
     const double c = std::cos(box.yaw_rad), s = std::sin(box.yaw_rad);
     const double rx = std::abs(c) * box.half_size_m.x() + std::abs(s) * box.half_size_m.y();
     const double ry = std::abs(s) * box.half_size_m.x() + std::abs(c) * box.half_size_m.y();
@@ -102,6 +112,17 @@ void write_ground_truth(const BuiltWorld& world, const std::string& directory) {
   poles << "x,y\n";
   for (const Eigen::Vector2d& p : world.poles_m) poles << p.x() << ',' << p.y() << '\n';
   write_map_server(directory + "/map.yaml", true_occupancy(world));
+  write_map_server(directory + "/structure.yaml", true_occupancy(world, 0.05, 0.1, 2.0, TrueLayer::kStructure));
+  write_map_server(directory + "/clutter.yaml", true_occupancy(world, 0.05, 0.1, 2.0, TrueLayer::kClutter));
+  nlohmann::json flows;
+  flows["frame"] = "map";
+  flows["flows"] = nlohmann::json::array();
+  for (const PeopleFlow& flow : world.world.people.flows) {
+    nlohmann::json path = nlohmann::json::array();
+    for (const Eigen::Vector2d& p : flow.path_m) path.push_back({p.x(), p.y()});
+    flows["flows"].push_back({{"path_m", path}, {"weight", flow.weight}});
+  }
+  open_or_throw(directory + "/people_flows.json") << flows.dump(1) << "\n";
   write_world_png(world, directory + "/world.png");
 }
 

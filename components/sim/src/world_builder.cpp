@@ -175,6 +175,7 @@ BuiltWorld build_world(const World& world) {
       }
     }
   }
+  built.structure_boxes_begin = built.boxes.size();
   for (const Structure& st : world.structures) {
     Box b;
     b.center_m = {st.center_m.x(), st.center_m.y(), st.z_min_m + st.size_m.z() / 2};

@@ -12,6 +12,7 @@ struct SimulateArgs {
   std::string world;
   std::string out_dir;
   semmap::sim::SimulationOptions options;
+  bool ground_truth_only = false;
 };
 
 int simulate(const SimulateArgs& args) {
@@ -26,6 +27,10 @@ int simulate(const SimulateArgs& args) {
             << world.pick_slots.size() << " pick-slots (" << production << " in production), " << world.boxes.size()
             << " boxes\n";
   semmap::sim::write_ground_truth(world, args.out_dir + "/ground_truth");
+  if (args.ground_truth_only) {
+    std::cout << "wrote the ground truth to " << args.out_dir << "/ground_truth\n";
+    return 0;
+  }
   semmap::sim::Simulation simulation(world, args.options);
   std::cerr << "semmap simulate: " << simulation.step_count() << " steps x " << args.options.robots << " robot(s) at "
             << args.options.lidar.rate_hz << " Hz\n";
@@ -58,6 +63,7 @@ Tool add_simulate(CLI::App& app) {
   command->add_option("--azimuth-step", args->options.lidar.azimuth_step_deg, "lidar azimuth step, degrees")
       ->capture_default_str();
   command->add_flag("--no-people", *no_people, "no walkers");
+  command->add_flag("--ground-truth-only", args->ground_truth_only, "write ground_truth/ only (no run)");
   return {command, [=] {
             args->options.people = !*no_people;
             return simulate(*args);

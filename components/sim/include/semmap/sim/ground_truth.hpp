@@ -2,6 +2,7 @@
 // What a world is made of once built: the boxes the lidar sees and the ground truth semmap is
 // measured against (racks as oriented boxes, poles, pick-slots).
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -29,7 +30,10 @@ struct RackBox {
 
 struct BuiltWorld {
   World world;
-  std::vector<Box> boxes;          // everything static the lidar can hit
+  std::vector<Box> boxes;          // everything static the lidar can hit: walls and racks, then structures
+  // boxes[structure_boxes_begin + i] is world.structures[i] (the traversability truth tells
+  // clutter from walls and racks by it).
+  std::size_t structure_boxes_begin = 0;
   std::vector<RackBox> racks;
   std::vector<Eigen::Vector2d> poles_m;  // centres of every rack pole
   std::vector<PickSlot> pick_slots;
