@@ -39,7 +39,11 @@ std::ofstream open_or_throw(const std::string& path) {
 
 bool in_layer(const BuiltWorld& world, std::size_t box_index, TrueLayer layer) {
   if (layer == TrueLayer::kAll) return true;
-  if (box_index < world.structure_boxes_begin) return layer == TrueLayer::kStructure;
+  if (box_index < world.structure_boxes_begin) {
+    const bool goods = world.boxes[box_index].label == SurfaceLabel::kPallet;
+    return layer == (goods ? TrueLayer::kRackGoods : TrueLayer::kStructure);
+  }
+  if (layer == TrueLayer::kRackGoods) return false;
   const std::string& kind = world.world.structures.at(box_index - world.structure_boxes_begin).kind;
   if (kind == "pole_like") return false;
   return (kind == "wall") == (layer == TrueLayer::kStructure);
@@ -113,6 +117,7 @@ void write_ground_truth(const BuiltWorld& world, const std::string& directory) {
   for (const Eigen::Vector2d& p : world.poles_m) poles << p.x() << ',' << p.y() << '\n';
   write_map_server(directory + "/map.yaml", true_occupancy(world));
   write_map_server(directory + "/structure.yaml", true_occupancy(world, 0.05, 0.1, 2.0, TrueLayer::kStructure));
+  write_map_server(directory + "/rack_goods.yaml", true_occupancy(world, 0.05, 0.1, 2.0, TrueLayer::kRackGoods));
   write_map_server(directory + "/clutter.yaml", true_occupancy(world, 0.05, 0.1, 2.0, TrueLayer::kClutter));
   nlohmann::json flows;
   flows["frame"] = "map";

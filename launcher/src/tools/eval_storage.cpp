@@ -58,7 +58,16 @@ int run_eval_storage(const EvalStorageArgs& args) {
   }
   const OccupancyGrid storage_mask = read_map_server_yaml(args.storage_yaml);
   const OccupancyGrid truth = read_map_server_yaml(args.truth_dir + "/map.yaml");
-  const OccupancyGrid structure = read_map_server_yaml(args.truth_dir + "/structure.yaml");
+  // Racks and walls: the structure layer with the goods stored on the racks.
+  OccupancyGrid structure = read_map_server_yaml(args.truth_dir + "/structure.yaml");
+  const OccupancyGrid goods = read_map_server_yaml(args.truth_dir + "/rack_goods.yaml");
+  if (goods.cells.size() != structure.cells.size()) {
+    std::cerr << "semmap eval-storage: " << args.truth_dir << ": rack_goods.yaml and structure.yaml differ in size\n";
+    return 2;
+  }
+  for (std::size_t i = 0; i < goods.cells.size(); ++i) {
+    if (goods.cells[i] >= 65) structure.cells[i] = OccupancyGrid::kOccupied;
+  }
   const OccupancyGrid clutter = read_map_server_yaml(args.truth_dir + "/clutter.yaml");
   const std::vector<storage::Polyline> flows = read_people_flows(args.truth_dir + "/people_flows.json");
   const storage::StorageEvaluation e =

@@ -11,12 +11,12 @@
 
 namespace semmap::sim {
 
-// Which static boxes a true map is of. Structure is what a warehouse is built of: walls, racks
-// (poles, beams and the goods on them) and structures of kind wall. Clutter is what stands on the
-// floor for a while: structures of kind clutter, floor_pallet, truck, conveyor and wrapper.
-// Pole-like structures (columns, machine legs, signs) are in neither layer: ROSE may keep or drop
-// them and both are right.
-enum class TrueLayer { kAll, kStructure, kClutter };
+// Which static boxes a true map is of. Structure is what a warehouse is built of: walls, rack poles
+// and beams, and structures of kind wall. Rack goods are the pallets stored on the racks (they come
+// and go, inside the racks' footprints). Clutter is what stands on the floor for a while:
+// structures of kind clutter, floor_pallet, truck, conveyor and wrapper. Pole-like structures
+// (columns, machine legs, signs) are in no layer: ROSE may keep or drop them and both are right.
+enum class TrueLayer { kAll, kStructure, kRackGoods, kClutter };
 
 // The true 2D map: free inside the halls, occupied where a static box of the layer reaches into
 // the height band (h_min_m, h_max_m), unknown outside every hall.
@@ -27,8 +27,8 @@ OccupancyGrid true_occupancy(const BuiltWorld& world, double resolution_m = 0.05
 bool in_layer(const BuiltWorld& world, std::size_t box_index, TrueLayer layer);
 
 // ground_truth/: pick_slots.json (semmap::pick_slots_json, the format detection writes too),
-// racks.json, poles.csv, map.yaml + map.pgm, structure.yaml + .pgm and clutter.yaml + .pgm (the
-// layers, same geometry as map.yaml), people_flows.json, world.png.
+// racks.json, poles.csv, map.yaml + map.pgm, structure.yaml, rack_goods.yaml and clutter.yaml
+// (+ .pgm: the layers, same geometry as map.yaml), people_flows.json, world.png.
 void write_ground_truth(const BuiltWorld& world, const std::string& directory);
 
 // A picture of the world from above: walls and clutter, racks, pick-slots (green: production,
