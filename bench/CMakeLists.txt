@@ -66,3 +66,13 @@ target_link_libraries(shelves_bench PRIVATE semmap::shelves semmap::sim CLI11::C
 target_include_directories(shelves_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(shelves_bench PRIVATE ${PCL_DEFINITIONS} SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 semmap_target_defaults(shelves_bench)
+
+# ROSE decluttering on the Arla and Willow Garage maps, FFTW's forward DFT beside OpenCV's.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
+find_package(OpenCV REQUIRED COMPONENTS core)
+add_executable(declutter_bench declutter_bench.cpp)
+target_link_libraries(declutter_bench PRIVATE semmap::declutter CLI11::CLI11 PkgConfig::FFTW3F opencv_core)
+target_include_directories(declutter_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(declutter_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+semmap_target_defaults(declutter_bench)
