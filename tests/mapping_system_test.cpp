@@ -2,6 +2,8 @@
 // shelves, recorded, all real processes over Fast DDS on the test's own domain.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <chrono>
 #include <filesystem>
 #include <string>
@@ -46,6 +48,8 @@ TEST(MappingSystem, OdometryAndPoseGraphMapTheSimulatorsScans) {
              "        params: {site: " + site + ", period_s: 4, out_dir: " + dir + "/shelves}\n"
              "      - type: occupancy\n"
              "        params: {out_dir: " + dir + "/occupancy, publish_period_s: 0.5}\n"
+             "      - type: declutter\n"
+             "        params: {period_s: 1, out_dir: " + dir + "/declutter}\n"
              "      - type: recorder\n"
              "        params:\n"
              "          out_dir: " + dir + "/out\n"
@@ -121,6 +125,20 @@ TEST(MappingSystem, OdometryAndPoseGraphMapTheSimulatorsScans) {
     EXPECT_NEAR((slots_recorded[i].center_m - slots_on_stop[i].center_m).norm(), 0.0, 1e-6) << slots_on_stop[i].id;
   }
   EXPECT_TRUE(fs::exists(dir + "/shelves/slots.geojson"));
+
+  // The declutter component decluttered the occupancy grids (semmap/decluttered) and wrote the
+  // latest on stop: the coop_like hall is rectilinear, so two directions 90 deg apart (the map
+  // frame is the first sensor pose, so not necessarily 0 and 90).
+  const nlohmann::json rose = nlohmann::json::parse(read_file(dir + "/declutter/rose.json"));
+  EXPECT_EQ(rose.at("status"), "ok") << rose.dump();
+  ASSERT_GE(rose.at("directions_deg").size(), 2u) << rose.dump();
+  const double apart = std::abs(rose.at("directions_deg")[0].get<double>() - rose.at("directions_deg")[1].get<double>());
+  EXPECT_NEAR(apart, 90.0, 2.0) << rose.dump();
+  EXPECT_LE(rose.at("removed_cells").get<std::size_t>(), rose.at("occupied_cells").get<std::size_t>());
+  const OccupancyGrid decluttered = read_map_server_yaml(dir + "/declutter/decluttered.yaml");
+  EXPECT_GT(decluttered.width, 0);
+  EXPECT_TRUE(fs::exists(dir + "/declutter/removed.png"));
+  EXPECT_NE(launcher.log().find("robot1/declutter"), std::string::npos) << launcher.log();
   EXPECT_GT(fs::file_size(dir + "/shelves/overlay.png"), 0u);
   fs::remove_all(dir);
 }

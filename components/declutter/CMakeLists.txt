@@ -11,3 +11,7 @@ semmap_add_test(declutter_tests
   SOURCES tests/declutter_synthetic_test.cpp tests/gaussian_mixture_test.cpp tests/orientation_peaks_test.cpp
           tests/declutter_real_map_test.cpp
   LIBS semmap::declutter)
+semmap_add_node(declutter SOURCES node/declutter_node.cpp node/declutter_convert.cpp)
+if(NOT SEMMAP_UNIT_TESTS_ONLY)  # the node is not built there (semmap_add_node)
+  semmap_add_test(declutter_node_tests SOURCES tests/declutter_convert_test.cpp LIBS semmap_declutter_node)
+endif()

@@ -33,6 +33,9 @@ inline const TopicSpec kMapCloud{"semmap/map_cloud", "map"};
 inline const TopicSpec kOccupancy{"semmap/occupancy", "map"};
 // Racks and pick-slots of the shelves component (semmap::msg::PickSlots), map-like.
 inline const TopicSpec kPickSlots{"semmap/pick_slots", "map"};
+// The occupancy map after ROSE decluttering (semmap::msg::DeclutteredGrid), map-like. Not in
+// known_topics() yet: the recorder has no MessageKind for it.
+inline const TopicSpec kDecluttered{"semmap/decluttered", "map"};
 // People detected by a robot's detector (semmap::msg::PeopleDetections).
 inline const TopicSpec kPeople{"semmap/people", "stream"};
 // Component heartbeats (semmap::msg::Status), keyed by robot and component.
