@@ -109,6 +109,27 @@ TEST(BadInput, ShelvesParamsAreNamedWithFileLineAndKey) {
   fs::remove_all(dir);
 }
 
+TEST(BadInput, DeclutterParamsAreNamedWithFileLineAndKey) {
+  const std::string dir = make_temp_dir("declutter_params");
+  write_file(dir + "/range.yaml",
+             "robots:\n  - id: r1\n    components:\n      - type: declutter\n        params: {peak_height: 2}\n");
+  LauncherRun run = run_launcher({"--check", dir + "/range.yaml"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.output, "semmap-launch: " + dir +
+                            "/range.yaml:5: robots[0].components[0].params.peak_height: must be in [0, 1] (got 2)\n");
+  write_file(dir + "/typo.yaml",
+             "robots:\n  - id: r1\n    components:\n      - type: declutter\n        params: {filter_levl: 0.2}\n");
+  run = run_launcher({"--check", dir + "/typo.yaml"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("params.filter_levl: unknown key"), std::string::npos) << run.output;
+  write_file(dir + "/good.yaml",
+             "robots:\n  - id: r1\n    components:\n      - type: declutter\n"
+             "        params: {period_s: 2, automatic_threshold: false, filter_level: 0.3, out_dir: out}\n");
+  run = run_launcher({"--check", dir + "/good.yaml"}, dir);
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  fs::remove_all(dir);
+}
+
 TEST(BadInput, ValidConfigPassesTheCheck) {
   const std::string dir = make_temp_dir("check");
   const LauncherRun run = run_launcher({"--check", std::string(SEMMAP_SOURCE_DIR) + "/config/demo.yaml"}, dir);
