@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
       semmap::tools::add_shelves(app),
       semmap::tools::add_eval_shelves(app),
       semmap::tools::add_eval_storage(app),
+      semmap::tools::add_declutter(app),
+      semmap::tools::add_eval_declutter(app),
   };
   try {
     app.parse(argc, argv);

@@ -1,0 +1,94 @@
+// semmap storage: suggested places for temporary pallet storage (docs/methods/storage.md) from a
+// decluttered map, optionally a CLiFF-map (people's flow) and pick-slots; writes storage.json,
+// storage.geojson, storage_mask.yaml + .pgm and storage.png (docs/formats.md, "Storage").
+#include <cstdio>
+#include <iostream>
+
+#include "semmap/core/map_server.hpp"
+#include "semmap/core/pick_slots.hpp"
+#include "semmap/flow/cliff_map.hpp"
+#include "semmap/storage/storage_finder.hpp"
+#include "semmap/storage/storage_output.hpp"
+#include "semmap/storage/storage_render.hpp"
+#include "tool.hpp"
+
+namespace semmap::tools {
+namespace {
+
+struct StorageArgs {
+  std::string map_yaml, flow_csv, slots_json, out_dir;
+  storage::StorageOptions options;
+  double busy_percent = 10.0;
+  int png_size = 3000;
+};
+
+// The flow map's locations and their intensity p; the lattice step is the map's (inferred from
+// the CSV's spacing when read from a file).
+storage::FlowInput flow_input(const flow::CliffMap& cliff) {
+  storage::FlowInput input;
+  input.cell_m = cliff.grid_m > 0 ? cliff.grid_m : 1.0;
+  for (const flow::CliffLocation& l : cliff.locations) input.locations.push_back({l.position_m, l.p});
+  return input;
+}
+
+int run_storage(StorageArgs args) {
+  args.options.busy_share = args.busy_percent / 100.0;
+  if (auto e = args.options.Validate()) {
+    const std::string flag = e->field == "busy_share" ? "--busy-percent" : e->field == "clearance_m" ? "--clearance"
+                           : e->field == "slot_access_m" ? "--slot-access" : e->field == "min_region_area_m2" ? "--min-area"
+                           : e->field;
+    std::cerr << "semmap storage: " << flag << ": " << e->rule << "\n";
+    return 2;
+  }
+  const OccupancyGrid map = read_map_server_yaml(args.map_yaml);
+  if (map.width == 0 || map.height == 0) {
+    std::cerr << "semmap storage: " << args.map_yaml << ": the map has no cells\n";
+    return 2;
+  }
+  std::optional<storage::FlowInput> flow;
+  if (!args.flow_csv.empty()) {
+    const flow::CliffMap cliff = flow::read_cliff_csv(args.flow_csv);
+    flow = flow_input(cliff);
+    std::printf("flow %s: %zu locations, %.2f m grid\n", args.flow_csv.c_str(), cliff.locations.size(), flow->cell_m);
+  }
+  std::vector<PickSlot> slots;
+  if (!args.slots_json.empty()) slots = read_pick_slots(args.slots_json);
+
+  const storage::StorageResult result = storage::find_storage(map, flow, slots, args.options);
+  for (const std::string& note : result.notes) std::cerr << "semmap storage: note: " << note << "\n";
+  storage::write_storage(args.out_dir, result, args.options);
+  storage::write_storage_png(args.out_dir + "/storage.png", map, result, args.png_size);
+  std::printf("%zu storage regions, %.1f m2 of %.1f m2 traversable", result.regions.size(), result.storage_area_m2,
+              result.traversable_area_m2);
+  if (result.used_flow) {
+    std::printf("; busy: %.1f m2 (intensity >= %.3g, top %.0f %%)", result.busy_area_m2, result.busy_intensity_threshold,
+                args.busy_percent);
+  }
+  std::printf("\n");
+  for (const storage::StorageRegion& r : result.regions) {
+    std::printf("  region %d: %.1f m2 around (%.2f, %.2f) m\n", r.id, r.area_m2, r.centroid_m.x(), r.centroid_m.y());
+  }
+  std::printf("wrote %s/storage.json, storage.geojson, storage_mask.yaml + .pgm, storage.png\n", args.out_dir.c_str());
+  return 0;
+}
+
+}  // namespace
+
+Tool add_storage(CLI::App& app) {
+  auto* command = app.add_subcommand("storage", "suggest places for temporary pallet storage (free, clear, quiet)");
+  auto args = std::make_shared<StorageArgs>();
+  command->add_option("--map", args->map_yaml, "decluttered map (map_server YAML), e.g. semmap declutter's decluttered.yaml")
+      ->required();
+  command->add_option("--flow", args->flow_csv, "CLiFF-map CSV (semmap flow); without it, traversability alone");
+  command->add_option("--slots", args->slots_json, "pick-slot JSON (semmap shelves): the aisle in front stays clear");
+  command->add_option("--out", args->out_dir, "output folder")->required();
+  command->add_option("--clearance", args->options.clearance_m, "free floor kept around a pallet, m")->capture_default_str();
+  command->add_option("--busy-percent", args->busy_percent, "the busiest share of the floor kept free, %")->capture_default_str();
+  command->add_option("--slot-access", args->options.slot_access_m, "aisle kept clear in front of a pick-slot, m")
+      ->capture_default_str();
+  command->add_option("--min-area", args->options.min_region_area_m2, "smaller regions are dropped, m2")->capture_default_str();
+  command->add_option("--png-size", args->png_size, "the image's longest side at most this many pixels")->capture_default_str();
+  return {command, [=] { return run_storage(*args); }};
+}
+
+}  // namespace semmap::tools
