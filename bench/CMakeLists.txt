@@ -66,3 +66,9 @@ target_link_libraries(shelves_bench PRIVATE semmap::shelves semmap::sim CLI11::C
 target_include_directories(shelves_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(shelves_bench PRIVATE ${PCL_DEFINITIONS} SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 semmap_target_defaults(shelves_bench)
+
+# CLiFF-map of THÖR1 beside the reference implementation's map of it.
+add_executable(flow_bench flow_bench.cpp)
+target_link_libraries(flow_bench PRIVATE semmap::flow CLI11::CLI11)
+target_compile_definitions(flow_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+semmap_target_defaults(flow_bench)
