@@ -109,7 +109,7 @@ CliffMap parse_cliff_csv(const std::string& text, const std::string& file) {
       }
     }
     for (std::size_t i : {8u, 9u, 10u}) {
-      if (v[i] < 0.0 || v[i] > 1.0) {
+      if (v[i] < -1e-9 || v[i] > 1.0 + 1e-9) {  // rounding in other writers' sums is not an error
         throw ParseError(file, line_no, std::string(kColumns[i]) + " must be in [0, 1], got " + quoted(fields[i]));
       }
     }

@@ -341,7 +341,7 @@ void run_em(const std::vector<HeadingSpeed>& data, const std::vector<Eigen::Vect
   while (options.merge_unimodal_pairs && !fit.em_converged && mix.size() > 1 && merge_closest_unimodal_pair(mix)) ++fit.merges;
   for (std::size_t j = 0; j < mix.size(); ++j) {
     CliffComponent c;
-    c.weight = mix.weights[j];
+    c.weight = std::clamp(mix.weights[j], 0.0, 1.0);  // a sum of shares can round past 1
     c.heading_rad = mix.means[j][0];
     c.speed_mps = mix.means[j][1];
     c.covariance = 0.5 * (mix.covs[j] + mix.covs[j].transpose());

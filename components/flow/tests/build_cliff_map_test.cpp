@@ -231,6 +231,38 @@ TEST(BuildCliffMap, BadInputGivesNotesNotCrashes) {
   EXPECT_THROW(build_cliff_map({one, far}, CliffOptions{}), std::invalid_argument);
 }
 
+// THÖR1 beside its reference map (bench/flow_bench.cpp prints the figures): on the reference's
+// lattice, semmap's strongest direction lies near one of the reference's major components.
+TEST(BuildCliffMap, Thor1AgreesWithTheReferenceMap) {
+  const std::string data = testing::shared_data_dir();
+  if (data.empty()) GTEST_SKIP() << "../shared/data is absent: this test reads THÖR1's tracks and reference CLiFF-map";
+  const auto people = read_thor_csv(data + "/pedestrians/thor1/tracks.csv");
+  const CliffMap reference = read_cliff_csv(data + "/pedestrians/thor1/reference_cliff.csv");
+  CliffOptions options;
+  options.grid_origin_x_m = reference.locations.front().position_m.x();
+  options.grid_origin_y_m = reference.locations.front().position_m.y();
+  const CliffBuild b = build_cliff_map(people, options);
+  std::vector<double> angles;
+  for (const CliffLocation& l : b.map.locations) {
+    if (l.strongest() == nullptr) continue;
+    for (const CliffLocation& r : reference.locations) {
+      if ((r.position_m - l.position_m).cwiseAbs().maxCoeff() > 0.25) continue;
+      double nearest_major = M_PI;
+      for (const CliffComponent& c : r.components) {
+        if (c.weight >= 0.2) nearest_major = std::min(nearest_major, angle_between(c.heading_rad, l.strongest()->heading_rad));
+      }
+      angles.push_back(deg(nearest_major));
+    }
+  }
+  ASSERT_GE(angles.size(), 250u);  // measured 277 of semmap's 286 locations with a mixture
+  std::sort(angles.begin(), angles.end());
+  const double within_30 = static_cast<double>(std::upper_bound(angles.begin(), angles.end(), 30.0) - angles.begin()) / angles.size();
+  // Measured: median 14.5 deg, 65 % within 30 deg (a map of unrelated directions: median ~45 deg
+  // to the nearest of ~2 components, ~1/3 within 30 deg).
+  EXPECT_LT(angles[angles.size() / 2], 20.0);
+  EXPECT_GT(within_30, 0.55);
+}
+
 TEST(SemiWrappedMixture, DensityWrapsAndIntegratesToOne) {
   const Eigen::Vector2d mean(0.05, 1.0);
   Eigen::Matrix2d cov;

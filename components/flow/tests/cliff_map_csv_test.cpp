@@ -80,6 +80,7 @@ TEST(CliffCsv, ErrorsNameFileAndLine) {
   EXPECT_EQ(error_of(good + "\n0,0,1\n"), "m.csv:3: expected 11 comma-separated values (" + std::string(kCliffCsvHeader) + "), got 3");
   EXPECT_EQ(error_of(good + "1,0,1,1,0.1,0,0,0.1,nan,1,1\n"), "m.csv:2: w is not a finite number: 'nan'");
   EXPECT_EQ(error_of(good + "1,0,1,1,0.1,0,0,0.1,1.5,1,1\n"), "m.csv:2: w must be in [0, 1], got '1.5'");
+  EXPECT_EQ(parse_cliff_csv("0,0,1,1,0.1,0,0,0.1,1.0000000000000007,1,1\n", "m.csv").component_count(), 1u);
   EXPECT_EQ(error_of("x,y,th\n"), "m.csv:1: expected the header '" + std::string(kCliffCsvHeader) + "' or 11 numbers, got 'x,y,th'");
   EXPECT_EQ(error_of(good + "0,0,2,1,0.1,0,0,0.1,0.5,1,0.5\n"),
             "m.csv:2: motion_ratio and observation_ratio differ from line 1 of the same location (0, 0)");

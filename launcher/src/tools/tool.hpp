@@ -24,5 +24,6 @@ Tool add_optimize(CLI::App& app);
 Tool add_occupancy(CLI::App& app);
 Tool add_eval_shelves(CLI::App& app);
 Tool add_shelves(CLI::App& app);
+Tool add_flow(CLI::App& app);
 
 }  // namespace semmap::tools

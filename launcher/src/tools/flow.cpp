@@ -1,0 +1,107 @@
+// semmap flow: a CLiFF-map (docs/methods/flow.md) from tracked people (THÖR CSV or ETH obsmat.txt),
+// written as the reference's CSV (docs/formats.md) and, with --png, an arrows image.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "semmap/core/map_server.hpp"
+#include "semmap/core/people_tracks.hpp"
+#include "semmap/flow/build_cliff_map.hpp"
+#include "semmap/flow/cliff_render.hpp"
+#include "tool.hpp"
+
+namespace semmap::tools {
+namespace {
+
+struct FlowArgs {
+  std::string tracks_path, out_path, png_path, map_path, format = "auto";
+  double eth_fps = kEthSeqEthVideoFps;
+  bool header = false;
+  flow::CliffOptions options;
+};
+
+int run_flow(const FlowArgs& args) {
+  std::string format = args.format;
+  if (format == "auto") {
+    const std::string name = std::filesystem::path(args.tracks_path).filename().string();
+    const std::string ext = std::filesystem::path(args.tracks_path).extension().string();
+    if (ext == ".csv") {
+      format = "thor";
+    } else if (ext == ".txt" && name.find("obsmat") != std::string::npos) {
+      format = "eth";
+    } else {
+      std::cerr << "semmap flow: " << args.tracks_path
+                << ": cannot tell the format from the name (expected .csv for THÖR or obsmat*.txt for ETH); give --format\n";
+      return 2;
+    }
+  }
+  const std::vector<PersonObservation> people =
+      format == "thor" ? read_thor_csv(args.tracks_path) : read_eth_obsmat(args.tracks_path, args.eth_fps);
+  if (people.empty()) {
+    std::cerr << "semmap flow: " << args.tracks_path << ": no observations\n";
+    return 2;
+  }
+  std::optional<OccupancyGrid> background;
+  if (!args.map_path.empty()) background = read_map_server_yaml(args.map_path);
+  std::printf("%s: %zu observations (%s)\n", args.tracks_path.c_str(), people.size(), format == "thor" ? "THÖR CSV" : "ETH obsmat");
+  std::fflush(stdout);
+
+  const flow::CliffBuild b = flow::build_cliff_map(people, args.options);
+  for (const auto& note : b.notes) std::cerr << "semmap flow: note: " << note << "\n";
+  if (b.map.locations.empty()) {
+    std::cerr << "semmap flow: the map is empty: nothing written\n";
+    return 1;
+  }
+  if (const auto dir = std::filesystem::path(args.out_path).parent_path(); !dir.empty()) std::filesystem::create_directories(dir);
+  flow::write_cliff_csv(args.out_path, b.map, args.header);
+  if (!args.png_path.empty()) {
+    flow::CliffRenderOptions render;
+    render.title = "semmap flow: " + std::filesystem::path(args.tracks_path).filename().string();
+    render.background = background;
+    flow::write_cliff_png(args.png_path, b.map, render);
+  }
+  std::size_t with_mixture = 0, two_or_more = 0;
+  for (const auto& l : b.map.locations) {
+    with_mixture += !l.components.empty();
+    two_or_more += l.components.size() >= 2;
+  }
+  std::printf("%zu observations used (%zu moving), %zu locations on a %.2f m grid (radius %.2f m), %zu with a mixture "
+              "(%zu with 2 or more directions), %zu components; %.2f s\n",
+              b.observations_used, b.observations_moving, b.map.locations.size(), args.options.grid_m, args.options.radius_m,
+              with_mixture, two_or_more, b.map.component_count(), b.time_ms / 1000.0);
+  std::printf("wrote %s%s%s\n", args.out_path.c_str(), args.png_path.empty() ? "" : " and ", args.png_path.c_str());
+  return 0;
+}
+
+}  // namespace
+
+Tool add_flow(CLI::App& app) {
+  auto* command = app.add_subcommand("flow", "CLiFF-map of people's motion (directions, speeds, intensity) from tracks");
+  auto args = std::make_shared<FlowArgs>();
+  command->add_option("tracks", args->tracks_path, "tracked people: THÖR CSV (t,id,x,y,speed,heading) or ETH obsmat.txt")
+      ->required();
+  command->add_option("--out", args->out_path, "CLiFF-map CSV to write (x,y,theta,rho,cov1..4,w,motion_ratio,observation_ratio)")
+      ->required();
+  command->add_option("--format", args->format, "auto (from the name), thor or eth")
+      ->check(CLI::IsMember({"auto", "thor", "eth"}))
+      ->capture_default_str();
+  command->add_option("--eth-fps", args->eth_fps, "ETH video frame rate (stamp = frame / fps; 25 for seq_hotel)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command->add_option("--grid", args->options.grid_m, "lattice step, m")->capture_default_str();
+  command->add_option("--radius", args->options.radius_m, "a location sees the observations within this, m")->capture_default_str();
+  command->add_option("--min-observations", args->options.min_observations, "fewer within the radius: no location")
+      ->capture_default_str();
+  command->add_option("--png", args->png_path, "arrows image: one arrow per component, width and opacity ~ weight x p");
+  command->add_option("--map", args->map_path, "map_server YAML drawn under the arrows (same frame as the tracks)");
+  command->add_flag("--header", args->header, "write a header line (the reference's files have none)");
+  return {command, [=] {
+            if (const auto e = args->options.Validate()) {
+              std::cerr << "semmap flow: option " << e->field << " " << e->rule << "\n";
+              return 2;
+            }
+            return run_flow(*args);
+          }};
+}
+
+}  // namespace semmap::tools

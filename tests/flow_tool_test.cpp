@@ -1,0 +1,105 @@
+// semmap flow as a user runs it: a synthetic two-way corridor in THÖR's CSV, what it says about
+// bad input, and THÖR1 and ETH when ../shared/data is there.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+#include <sstream>
+
+#include "../components/core/tests/corpus.hpp"
+#include "process_harness.hpp"
+#include "semmap/flow/cliff_map.hpp"
+
+namespace semmap::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+double angle_deg(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * M_PI)) * 180.0 / M_PI; }
+
+// 20 people a minute each way along a 12 x 2 m corridor: 2/3 walk +x, 1/3 walk -x.
+std::string corridor_csv() {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(0, 12), uy(0, 2);
+  std::normal_distribution<double> noise(0.0, 0.08), speed(1.2, 0.1);
+  std::ostringstream out;
+  out << "t,id,x,y,speed,heading\n";
+  for (int i = 0; i < 4500; ++i) {
+    const double heading = (i % 3 == 2 ? M_PI : 0.0) + noise(rng);
+    out << 0.1 * i << "," << i / 30 << "," << ux(rng) << "," << uy(rng) << "," << std::max(0.05, speed(rng)) << ","
+        << std::remainder(heading, 2 * M_PI) << "\n";
+  }
+  return out.str();
+}
+
+TEST(FlowTool, TwoWayCorridor) {
+  const std::string dir = make_temp_dir("flow_tool");
+  write_file(dir + "/tracks.csv", corridor_csv());
+  const ToolRun run = run_semmap({"flow", dir + "/tracks.csv", "--out", dir + "/out/cliff.csv", "--png", dir + "/arrows.png"}, dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("4500 observations used (4500 moving)"), std::string::npos) << run.out;
+  const flow::CliffMap map = flow::read_cliff_csv(dir + "/out/cliff.csv");
+  std::size_t inner = 0;
+  for (const flow::CliffLocation& l : map.locations) {
+    if (l.position_m.x() < 1 || l.position_m.x() > 11 || l.position_m.y() < 0.5 || l.position_m.y() > 1.5) continue;
+    ++inner;
+    // 2/3 of ~90 samples walk +x: the strongest is east (the share's sd is 0.05, far from 0.5).
+    EXPECT_LT(angle_deg(l.strongest()->heading_rad, 0.0), 5.0) << l.position_m.transpose();
+    EXPECT_GE(l.components.size(), 2u);
+    EXPECT_EQ(l.q, 1.0);
+  }
+  EXPECT_GE(inner, 40u);  // 21 x 3 lattice nodes inside
+  const std::string png = read_file(dir + "/arrows.png");
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_EQ(read_file(dir + "/out/cliff.csv").rfind(flow::kCliffCsvHeader, 0), std::string::npos);  // no header by default
+
+  const ToolRun with_header = run_semmap({"flow", dir + "/tracks.csv", "--out", dir + "/h.csv", "--header", "--grid", "1", "--radius", "1"}, dir);
+  ASSERT_EQ(with_header.exit_code, 0) << with_header.err;
+  EXPECT_EQ(read_file(dir + "/h.csv").rfind(flow::kCliffCsvHeader, 0), 0u);
+  EXPECT_NE(with_header.out.find("on a 1.00 m grid (radius 1.00 m)"), std::string::npos) << with_header.out;
+  fs::remove_all(dir);
+}
+
+TEST(FlowTool, BadInputIsNamed) {
+  const std::string dir = make_temp_dir("flow_tool_bad");
+  auto flow_err = [&](const std::vector<std::string>& args, int code) {
+    std::vector<std::string> all = {"flow"};
+    all.insert(all.end(), args.begin(), args.end());
+    const ToolRun run = run_semmap(all, dir);
+    EXPECT_EQ(run.exit_code, code) << run.err;
+    return run.err;
+  };
+  EXPECT_NE(flow_err({dir + "/missing.csv", "--out", dir + "/o.csv"}, 2).find("missing.csv: cannot open the file"), std::string::npos);
+  write_file(dir + "/bad.csv", "t,id,x,y,speed,heading\n0,1,0,0,1,0\n0.1,1,nan,0,1,0\n");
+  EXPECT_NE(flow_err({dir + "/bad.csv", "--out", dir + "/o.csv"}, 2).find("bad.csv:3: x is not a finite number"), std::string::npos);
+  write_file(dir + "/empty.csv", "t,id,x,y,speed,heading\n");
+  EXPECT_NE(flow_err({dir + "/empty.csv", "--out", dir + "/o.csv"}, 2).find("empty.csv: no observations"), std::string::npos);
+  write_file(dir + "/one.csv", "0,1,0,0,1,0\n");
+  EXPECT_NE(flow_err({dir + "/one.csv", "--out", dir + "/o.csv"}, 1).find("no location has 3 observations"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir + "/o.csv"));
+  write_file(dir + "/tracks.dat", "0,1,0,0,1,0\n");
+  EXPECT_NE(flow_err({dir + "/tracks.dat", "--out", dir + "/o.csv"}, 2).find("give --format"), std::string::npos);
+  EXPECT_NE(flow_err({dir + "/one.csv", "--out", dir + "/o.csv", "--grid", "0"}, 2).find("grid_m must be > 0 (got 0)"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(FlowToolSharedData, Thor1AndEth) {
+  SEMMAP_REQUIRE_SHARED_DATA(data);
+  const std::string dir = make_temp_dir("flow_tool_real");
+  const ToolRun thor = run_semmap({"flow", data + "/pedestrians/thor1/tracks.csv", "--out", dir + "/thor1.csv"}, dir);
+  ASSERT_EQ(thor.exit_code, 0) << thor.err;
+  const flow::CliffMap map = flow::read_cliff_csv(dir + "/thor1.csv");
+  // THÖR1's reference map has 309 locations on the same 0.5 m lattice (lined up differently).
+  EXPECT_GT(map.locations.size(), 250u);
+  EXPECT_LT(map.locations.size(), 350u);
+  const ToolRun eth = run_semmap({"flow", data + "/pedestrians/eth/obsmat.txt", "--out", dir + "/eth.csv", "--grid", "1", "--radius", "1"}, dir);
+  ASSERT_EQ(eth.exit_code, 0) << eth.err;
+  EXPECT_NE(eth.out.find("(ETH obsmat)"), std::string::npos);
+  EXPECT_GT(flow::read_cliff_csv(dir + "/eth.csv").locations.size(), 20u);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace semmap::testing
