@@ -3,7 +3,7 @@
 # regenerates the included one, so separate commands would race on the same outputs.
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-set(SEMMAP_IDL_FILES Common PointCloud Keyframe Trajectory Status Odometry People OccupancyGrid PickSlots)
+set(SEMMAP_IDL_FILES Common PointCloud Keyframe Trajectory Status Odometry People OccupancyGrid PickSlots FlowMap)
 set(idl_out ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(idl_inc ${idl_out}/semmap/msg)
 

@@ -9,3 +9,4 @@ target_include_directories(semmap_flow SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 semmap_add_test(flow_tests SOURCES tests/cliff_map_csv_test.cpp tests/build_cliff_map_test.cpp
   tests/detection_tracker_test.cpp LIBS semmap::flow)
+semmap_add_node(flow SOURCES node/flow_node.cpp)

@@ -6,6 +6,7 @@
 #include "pose_graph_node.hpp"
 #include "recorder_node.hpp"
 #include "shelves_node.hpp"
+#include "flow_node.hpp"
 #include "sim_node.hpp"
 
 namespace semmap::launcher {
@@ -19,6 +20,7 @@ runtime::ComponentRegistry builtin_components() {
   pose_graph::register_pose_graph_component(registry);
   occupancy::register_occupancy_component(registry);
   shelves::register_shelves_component(registry);
+  flow::register_flow_component(registry);
   return registry;
 }
 

@@ -35,6 +35,9 @@ inline const TopicSpec kOccupancy{"semmap/occupancy", "map"};
 inline const TopicSpec kPickSlots{"semmap/pick_slots", "map"};
 // People detected by a robot's detector (semmap::msg::PeopleDetections).
 inline const TopicSpec kPeople{"semmap/people", "stream"};
+// The flow component's CLiFF-map of people's motion (semmap::msg::FlowMap), map-like. Not in
+// known_topics() yet (the recorder does not record it).
+inline const TopicSpec kFlow{"semmap/flow", "map"};
 // Component heartbeats (semmap::msg::Status), keyed by robot and component.
 inline const TopicSpec kStatus{"semmap/status", "map"};
 }  // namespace topics
