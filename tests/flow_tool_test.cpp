@@ -85,6 +85,43 @@ TEST(FlowTool, BadInputIsNamed) {
   fs::remove_all(dir);
 }
 
+// The flow node in a launch: the simulator's people detections (orkla_like: people walk its
+// corridors) tracked and fitted; its CLiFF-map written on stop.
+TEST(FlowNode, SimulatedPeopleBecomeAFlowMap) {
+  const std::string dir = make_temp_dir("flow_node");
+  write_file(dir + "/launch.yaml",
+             "launch: {run_until_done: [robot1/sim], linger_s: 1.0}\n"
+             "robots:\n"
+             "  - id: robot1\n"
+             "    components:\n"
+             "      - name: sim\n"
+             "        type: sim\n"
+             "        params: {world: " + std::string(SEMMAP_SOURCE_DIR) + "/config/worlds/orkla_like.yaml, robot_index: 0,"
+             " real_time_factor: 4, simulation: {duration_s: 40}}\n"
+             "      - name: flow\n"
+             "        type: flow\n"
+             "        params: {period_s: 2, grid_m: 1.0, radius_m: 1.0, out_dir: " + dir + "/out}\n");
+  LaunchedProcess launcher({launcher_path(), dir + "/launch.yaml"}, unique_domain_id(), dir + "/launch.log");
+  ASSERT_EQ(launcher.wait(std::chrono::seconds(90)), 0) << launcher.log();
+  EXPECT_NE(launcher.log().find("robot1/flow: wrote cliff.csv and flow.png"), std::string::npos) << launcher.log();
+  const flow::CliffMap map = flow::read_cliff_csv(dir + "/out/cliff.csv");
+  EXPECT_GT(map.locations.size(), 20u);
+  EXPECT_TRUE(fs::exists(dir + "/out/flow.png"));
+  // In its first 40 s the robot sees the flow across the rack ends (x = 25 m, y 3-22 m, both
+  // ways at 1.2 m/s): those locations move along y.
+  std::size_t corridor = 0, along = 0;
+  for (const flow::CliffLocation& l : map.locations) {
+    if (std::abs(l.position_m.x() - 25.0) > 1.1 || l.position_m.y() < 4 || l.position_m.y() > 20) continue;
+    ++corridor;
+    const double h = l.strongest()->heading_rad;
+    const double off_axis = std::min(angle_deg(h, M_PI / 2), angle_deg(h, -M_PI / 2));
+    along += off_axis < 20.0 && std::abs(l.strongest()->speed_mps - 1.2) < 0.25;
+  }
+  ASSERT_GT(corridor, 3u) << launcher.log();
+  EXPECT_GE(along * 10, corridor * 8) << along << " of " << corridor;
+  fs::remove_all(dir);
+}
+
 TEST(FlowToolSharedData, Thor1AndEth) {
   SEMMAP_REQUIRE_SHARED_DATA(data);
   const std::string dir = make_temp_dir("flow_tool_real");
