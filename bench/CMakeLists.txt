@@ -76,3 +76,8 @@ target_link_libraries(declutter_bench PRIVATE semmap::declutter CLI11::CLI11 Pkg
 target_include_directories(declutter_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(declutter_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 semmap_target_defaults(declutter_bench)
+# CLiFF-map of THÖR1 beside the reference implementation's map of it.
+add_executable(flow_bench flow_bench.cpp)
+target_link_libraries(flow_bench PRIVATE semmap::flow CLI11::CLI11)
+target_compile_definitions(flow_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+semmap_target_defaults(flow_bench)

@@ -7,6 +7,8 @@
 #include "recorder_node.hpp"
 #include "shelves_node.hpp"
 #include "declutter_node.hpp"
+#include "flow_node.hpp"
+#include "storage_node.hpp"
 #include "sim_node.hpp"
 
 namespace semmap::launcher {
@@ -21,6 +23,8 @@ runtime::ComponentRegistry builtin_components() {
   occupancy::register_occupancy_component(registry);
   shelves::register_shelves_component(registry);
   declutter::register_declutter_component(registry);
+  flow::register_flow_component(registry);
+  storage::register_storage_component(registry);
   return registry;
 }
 

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
       semmap::tools::add_eval_storage(app),
       semmap::tools::add_declutter(app),
       semmap::tools::add_eval_declutter(app),
+      semmap::tools::add_flow(app),
   };
   try {
     app.parse(argc, argv);

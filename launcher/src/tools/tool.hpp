@@ -27,5 +27,6 @@ Tool add_shelves(CLI::App& app);
 Tool add_eval_storage(CLI::App& app);
 Tool add_declutter(CLI::App& app);
 Tool add_eval_declutter(CLI::App& app);
+Tool add_flow(CLI::App& app);
 
 }  // namespace semmap::tools
