@@ -8,5 +8,6 @@ semmap_add_library(flow
 target_include_directories(semmap_flow SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 semmap_add_test(flow_tests SOURCES tests/cliff_map_csv_test.cpp tests/build_cliff_map_test.cpp
-  tests/detection_tracker_test.cpp LIBS semmap::flow)
+  tests/detection_tracker_test.cpp LIBS semmap::flow
+  TIMEOUT 180 COST 4)  # the two-way corridor case: 3.4 s in Release, several times that under the sanitizers
 semmap_add_node(flow SOURCES node/flow_node.cpp)
