@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <mutex>
 
+#include "flow_convert.hpp"
 #include "semmap/core/format.hpp"
 #include "semmap/flow/build_cliff_map.hpp"
 #include "semmap/flow/cliff_render.hpp"
@@ -24,31 +25,6 @@
 
 namespace semmap::flow {
 namespace {
-
-void to_msg(const CliffMap& map, msg::FlowMap& out) {
-  out.grid(map.grid_m);
-  out.radius(map.radius_m);
-  out.locations().resize(map.locations.size());
-  for (std::size_t i = 0; i < map.locations.size(); ++i) {
-    const CliffLocation& l = map.locations[i];
-    msg::FlowLocation& m = out.locations()[i];
-    m.x(l.position_m.x());
-    m.y(l.position_m.y());
-    m.p(l.p);
-    m.q(l.q);
-    m.components().resize(l.components.size());
-    for (std::size_t j = 0; j < l.components.size(); ++j) {
-      const CliffComponent& c = l.components[j];
-      msg::FlowComponent& mc = m.components()[j];
-      mc.weight(c.weight);
-      mc.heading(c.heading_rad);
-      mc.speed(c.speed_mps);
-      mc.cov_heading_heading(c.covariance(0, 0));
-      mc.cov_heading_speed(c.covariance(0, 1));
-      mc.cov_speed_speed(c.covariance(1, 1));
-    }
-  }
-}
 
 class FlowNode : public runtime::Component {
  public:
@@ -149,12 +125,7 @@ class FlowNode : public runtime::Component {
   CliffMap fit(const std::vector<PersonObservation>& observations, std::int64_t stamp_ns) {
     CliffBuild b = build_cliff_map(observations, options_);
     msg::FlowMap m;
-    m.robot_id(context_->robot_id);
-    m.header().stamp_ns(stamp_ns);
-    m.header().frame_id("map");
-    m.observations(observations.size());
-    to_msg(b.map, m);
-    m.version(static_cast<std::uint32_t>(++version_));
+    to_msg(b.map, context_->robot_id, stamp_ns, static_cast<std::uint32_t>(++version_), observations.size(), m);
     flow_writer_->write(m);
     counters_.samples_out++;
     observations_total_ = observations.size();
