@@ -2,9 +2,9 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
 semmap_add_library(storage
   SOURCES src/storage_finder.cpp src/storage_output.cpp src/storage_render.cpp src/storage_evaluation.cpp
-  PUBLIC_LIBS semmap::core semmap::occupancy
+  PUBLIC_LIBS semmap::core semmap::occupancy semmap::flow
   PRIVATE_LIBS opencv_core opencv_imgcodecs opencv_imgproc)
 target_include_directories(semmap_storage SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 semmap_add_test(storage_tests SOURCES tests/storage_finder_test.cpp tests/storage_output_test.cpp tests/storage_evaluation_test.cpp LIBS semmap::storage)
-semmap_add_node(storage SOURCES node/storage_node.cpp LIBS semmap_declutter_node)
+semmap_add_node(storage SOURCES node/storage_node.cpp LIBS semmap_declutter_node semmap::flow_msg)

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
       semmap::tools::add_occupancy(app),
       semmap::tools::add_shelves(app),
       semmap::tools::add_eval_shelves(app),
+      semmap::tools::add_storage(app),
       semmap::tools::add_eval_storage(app),
       semmap::tools::add_declutter(app),
       semmap::tools::add_eval_declutter(app),

@@ -12,6 +12,8 @@ std::optional<OptionError> CliffOptions::Validate() const {
   if (auto e = require_non_negative("still_speed_mps", still_speed_mps)) return e;
   if (auto e = require_non_negative("bandwidth_heading_rad", bandwidth_heading_rad)) return e;
   if (auto e = require_non_negative("bandwidth_speed_mps", bandwidth_speed_mps)) return e;
+  if (auto e = require_positive("min_std_heading_rad", min_std_heading_rad)) return e;
+  if (auto e = require_positive("min_std_speed_mps", min_std_speed_mps)) return e;
   if ((bandwidth_heading_rad > 0.0) != (bandwidth_speed_mps > 0.0)) {
     return OptionError{"bandwidth_speed_mps", "must be 0 exactly when bandwidth_heading_rad is 0 (both automatic or both given)"};
   }

@@ -72,6 +72,20 @@ struct Cluster {
 
 // The kernel covariance: the reference's automatic rule puts Silverman's (4 v^5 / 3n)^(1/5) of
 // each variance v of the whole location straight on the kernel's diagonal.
+Eigen::Vector2d variance_floor(const CliffOptions& options) {
+  return {options.min_std_heading_rad * options.min_std_heading_rad, options.min_std_speed_mps * options.min_std_speed_mps};
+}
+
+// Raises the variances to the floor (a covariance with a zero variance has zero covariance too).
+void apply_variance_floor(Eigen::Matrix2d& c, const Eigen::Vector2d& floor) {
+  for (int i = 0; i < 2; ++i) {
+    if (!(c(i, i) >= floor[i])) {
+      c(i, i) = floor[i];
+      c(0, 1) = c(1, 0) = 0.0;
+    }
+  }
+}
+
 Eigen::Vector2d kernel_variances(const std::vector<HeadingSpeed>& data, const CliffOptions& options) {
   if (options.bandwidth_heading_rad > 0.0) {
     return {options.bandwidth_heading_rad * options.bandwidth_heading_rad,
@@ -81,9 +95,10 @@ Eigen::Vector2d kernel_variances(const std::vector<HeadingSpeed>& data, const Cl
   Eigen::Matrix2d cov;
   circular_linear_moments(data, mean, cov);
   const double n = static_cast<double>(data.size());
+  const Eigen::Vector2d floor = variance_floor(options);
   Eigen::Vector2d h;
   for (int i = 0; i < 2; ++i) {
-    const double v = std::isfinite(cov(i, i)) ? std::max(cov(i, i), 0.0) : 0.0;
+    const double v = std::isfinite(cov(i, i)) ? std::max(cov(i, i), floor[i]) : floor[i];
     h[i] = std::pow(4.0 * std::pow(v, 5.0) / (3.0 * n), 0.2);
   }
   if (h[0] < std::numeric_limits<double>::epsilon() || h[1] < std::numeric_limits<double>::epsilon()) {
@@ -294,6 +309,7 @@ void run_em(const std::vector<HeadingSpeed>& data, const std::vector<Eigen::Vect
       }
       mix.means[j] = m;
       mix.covs[j] = c / total;
+      if (total > 0.0) apply_variance_floor(mix.covs[j], variance_floor(options));
       mix.weights[j] = total / static_cast<double>(n);
     }
     // Keep the covariances invertible; drop components that collapsed or went NaN.
@@ -403,7 +419,8 @@ MixtureFit fit_semi_wrapped_mixture(const std::vector<HeadingSpeed>& samples_in,
     Eigen::Vector2d mle_mean;
     Eigen::Matrix2d mle_cov;
     circular_linear_moments(members, mle_mean, mle_cov);
-    if (!positive_definite(mle_cov) || !(mle_cov(0, 0) > kTinyVariance) || !(mle_cov(1, 1) > kTinyVariance)) continue;
+    apply_variance_floor(mle_cov, variance_floor(options));
+    if (!positive_definite(mle_cov)) continue;
     means.push_back(c.mode);
     // EM starts narrow: a tenth of the decade of each variance (the reference's start).
     covs.push_back(Eigen::Vector2d(std::pow(10.0, std::floor(std::log10(mle_cov(0, 0))) - 1.0),

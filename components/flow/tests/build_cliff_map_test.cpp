@@ -205,10 +205,18 @@ TEST(BuildCliffMap, BadInputGivesNotesNotCrashes) {
   ASSERT_FALSE(single.notes.empty());
   EXPECT_NE(single.notes.back().find("no location has 3 observations"), std::string::npos);
 
-  // Three at one point: a location, but no spread for a mixture.
+  // Three alike at one point: a location with one component at their heading and speed, its
+  // spread the floor (a flow where everybody walks alike is still a flow).
   const CliffBuild same = build_cliff_map({one, one, one}, CliffOptions{});
   ASSERT_FALSE(same.map.locations.empty());
-  for (const auto& l : same.map.locations) EXPECT_TRUE(l.components.empty());
+  for (const auto& l : same.map.locations) {
+    ASSERT_EQ(l.components.size(), 1u);
+    EXPECT_NEAR(l.components[0].weight, 1.0, 1e-12);
+    EXPECT_NEAR(l.components[0].heading_rad, 0.0, 1e-9);
+    EXPECT_NEAR(l.components[0].speed_mps, 1.0, 1e-9);
+    EXPECT_NEAR(l.components[0].covariance(0, 0), 0.02 * 0.02, 1e-12);
+    EXPECT_NEAR(l.components[0].covariance(1, 1), 0.02 * 0.02, 1e-12);
+  }
 
   std::vector<PersonObservation> bad = {one, one, one};
   bad[0].x_m = std::nan("");

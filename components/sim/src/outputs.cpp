@@ -208,7 +208,7 @@ SimulationRunSummary write_simulation_run(Simulation& simulation, const std::str
   std::vector<std::size_t> true_map_scans_since_filter;
   std::vector<std::ofstream> places;
   std::ofstream tracks = open_or_throw(directory + "/people/tracks.csv");
-  tracks << "t,id,x,y,vx,vy\n";
+  tracks << "t,id,x,y,speed,heading\n";  // THÖR-style: what semmap flow reads
   std::ofstream detections = open_or_throw(directory + "/people/detections.csv");
   detections << "t,robot_id,x,y,true_positive,person_id\n";
   char line[256];
@@ -217,7 +217,7 @@ SimulationRunSummary write_simulation_run(Simulation& simulation, const std::str
     const double t = static_cast<double>(Simulation::stamp_ns(i, simulation.period_s())) * 1e-9;
     for (const PersonState& p : simulation.people_at(i)) {
       std::snprintf(line, sizeof(line), "%.3f,%d,%.4f,%.4f,%.4f,%.4f\n", t, p.id, p.position_m.x(), p.position_m.y(),
-                    p.velocity_mps.x(), p.velocity_mps.y());
+                    p.velocity_mps.norm(), std::atan2(p.velocity_mps.y(), p.velocity_mps.x()));
       tracks << line;
     }
     for (const RobotFrame& f : frames) {

@@ -17,6 +17,7 @@
 #include <optional>
 
 #include "declutter_convert.hpp"
+#include "flow_convert.hpp"
 #include "semmap/core/format.hpp"
 #include "semmap/runtime/convert.hpp"
 #include "semmap/runtime/reader.hpp"
@@ -29,13 +30,6 @@
 
 namespace semmap::storage {
 namespace {
-
-FlowInput from_msg(const msg::FlowMap& m) {
-  FlowInput flow;
-  flow.cell_m = m.grid() > 0 ? m.grid() : 1.0;
-  for (const msg::FlowLocation& l : m.locations()) flow.locations.push_back({{l.x(), l.y()}, l.p()});
-  return flow;
-}
 
 msg::Point2 point(const Eigen::Vector2d& p) {
   msg::Point2 m;
@@ -96,7 +90,7 @@ class StorageNode : public runtime::Component {
     flow_reader_ = std::make_unique<runtime::Reader<msg::FlowMapPubSubType>>(
         context.participant, runtime::topics::kFlow,
         [this](const msg::FlowMap& m) {
-          FlowInput flow = from_msg(m);
+          FlowInput flow = flow_input(flow::from_msg(m));
           update([&] { inputs_.flow = std::move(flow); });
         },
         context.robot_id, failed);

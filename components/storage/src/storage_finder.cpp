@@ -24,6 +24,13 @@ std::optional<OptionError> StorageOptions::Validate() const {
   return std::nullopt;
 }
 
+FlowInput flow_input(const flow::CliffMap& cliff) {
+  FlowInput input;
+  input.cell_m = cliff.grid_m > 0 ? cliff.grid_m : 1.0;
+  for (const flow::CliffLocation& l : cliff.locations) input.locations.push_back({l.position_m, l.p});
+  return input;
+}
+
 double StorageOptions::pallet_half_diagonal_m() const { return 0.5 * std::hypot(pallet_length_m, pallet_width_m); }
 
 namespace {
@@ -171,8 +178,9 @@ StorageResult find_storage(const OccupancyGrid& decluttered, const std::optional
   std::vector<std::uint8_t> blocked(n, 0);
   for (std::size_t i = 0; i < n; ++i) blocked[i] = (!is_free(decluttered.cells[i]) || result.busy[i]) ? 1 : 0;
   for (const PickSlot& slot : pick_slots) {
-    // The slot and the aisle on both of its long sides (the rack side is occupied anyway).
-    for_cells_in_rectangle(decluttered, slot.center_m.head<2>(), slot.yaw_rad, slot.along_m / 2,
+    // The slot and the aisle in front of it (the rack side is occupied anyway), grown along the
+    // rack as well, so the aisle stays open past the rack's end slots: its mouth is not storage.
+    for_cells_in_rectangle(decluttered, slot.center_m.head<2>(), slot.yaw_rad, slot.along_m / 2 + options.slot_access_m,
                            slot.depth_m / 2 + options.slot_access_m, [&](std::size_t i) { blocked[i] = 1; });
   }
 

@@ -34,26 +34,19 @@ TEST(StorageEvaluation, CountsStorageOnStructureClutterAndFlows) {
   fill(structure, 3.0, 3.1, 0.0, 10.0, OccupancyGrid::kOccupied);  // a wall through the storage's first column
   OccupancyGrid clutter = square_map(OccupancyGrid::kFree);
   fill(clutter, 3.9, 4.0, 4.0, 4.5, OccupancyGrid::kOccupied);  // 5 cells, off the flow
-  const std::vector<Polyline> flows = {{{0.0, 5.0}, {10.0, 5.0}}};
+  std::vector<Eigen::Vector2d> people;  // walking along y = 5.02 (inside the row of centres 5.05)
+  for (double x = 0.01; x < 10.0; x += 0.1) people.emplace_back(x, 5.02);
 
-  const StorageEvaluation e = evaluate_storage(storage, truth, structure, clutter, flows, 0.5);
+  const StorageEvaluation e = evaluate_storage(storage, truth, structure, clutter, people, 0.45);
   EXPECT_EQ(e.storage_cells, 200u);
-  EXPECT_EQ(e.on_flow, 100u);       // rows with centres 4.55 .. 5.45
+  EXPECT_EQ(e.on_flow, 90u);        // rows with centres 4.65 .. 5.45: within 0.45 m of the walked row (5.05)
   EXPECT_EQ(e.on_structure, 20u);
   EXPECT_EQ(e.on_clutter, 5u);
   EXPECT_EQ(e.unknown_in_truth, 0u);
-  EXPECT_EQ(e.free_and_quiet, 200u - 100u - 10u - 5u);  // the wall's cells on the flow count once
-  EXPECT_NEAR(e.free_and_quiet_share(), 85.0 / 200.0, 1e-12);
-  EXPECT_NEAR(e.min_distance_to_flow_m, 0.05, 1e-9);
+  EXPECT_EQ(e.free_and_quiet, 200u - 90u - 11u - 5u);  // the wall's cells on the flow count once
+  EXPECT_NEAR(e.free_and_quiet_share(), 94.0 / 200.0, 1e-12);
+  EXPECT_NEAR(e.min_distance_to_flow_m, 0.0, 1e-6);  // storage covers the walked row
   EXPECT_NEAR(e.min_distance_to_structure_m, 0.0, 1e-9);
-}
-
-TEST(StorageEvaluation, DistanceToAPolyline) {
-  const Polyline l = {{0, 0}, {10, 0}, {10, 10}};
-  EXPECT_NEAR(distance_to_polyline({5, 3}, l), 3.0, 1e-12);
-  EXPECT_NEAR(distance_to_polyline({12, 5}, l), 2.0, 1e-12);
-  EXPECT_NEAR(distance_to_polyline({-3, -4}, l), 5.0, 1e-12);
-  EXPECT_NEAR(distance_to_polyline({1, 1}, {{0, 0}}), std::sqrt(2.0), 1e-12);
 }
 
 }  // namespace

@@ -125,13 +125,14 @@ TEST(Storage, ThePickAisleInFrontOfASlotStaysClear) {
   for (int y = 0; y < g.height; ++y) {
     for (int x = 0; x < g.width; ++x) {
       const Eigen::Vector2d c = g.cell_centre_m(x, y);
-      const bool in_access = std::abs(c.x() - 8.0) <= 0.4 && std::abs(c.y() - 6.0) <= 0.6 + options.slot_access_m;
+      const bool in_access = std::abs(c.x() - 8.0) <= 0.4 + options.slot_access_m &&
+                             std::abs(c.y() - 6.0) <= 0.6 + options.slot_access_m;
       if (in_access) {
         EXPECT_EQ(r.storage[g.index(x, y)], 0) << x << "," << y;
       }
     }
   }
-  EXPECT_GT(r.storage_area_m2, 50.0);
+  EXPECT_GT(r.storage_area_m2, 40.0);
 }
 
 TEST(Storage, UnknownFloorIsNotStorage) {

@@ -1,15 +1,14 @@
 // semmap eval-storage: suggested storage (storage_mask.yaml) against a simulated warehouse's truth
-// (ground_truth/ of semmap simulate): storage on racks or walls, on clutter, on the people's
-// walking flows, and the share that is truly free and quiet (docs/methods/storage.md).
+// (ground_truth/ and people/tracks.csv of semmap simulate): storage on racks or walls, on clutter,
+// where the people walked, and the share that is truly free and quiet (docs/methods/storage.md).
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
 
-#include "semmap/core/io_error.hpp"
 #include "semmap/core/map_server.hpp"
+#include "semmap/core/people_tracks.hpp"
 #include "semmap/storage/storage_evaluation.hpp"
 #include "tool.hpp"
 
@@ -17,39 +16,10 @@ namespace semmap::tools {
 namespace {
 
 struct EvalStorageArgs {
-  std::string storage_yaml, truth_dir;
+  std::string storage_yaml, truth_dir, tracks_csv;
   double flow_halfwidth_m = 0.5;
   bool json = false;
 };
-
-// ground_truth/people_flows.json: {"flows": [{"path_m": [[x, y], ...], "weight": w}]}.
-std::vector<storage::Polyline> read_people_flows(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ParseError(path, 0, "cannot be read");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw ParseError(path, 0, std::string("not JSON: ") + e.what());
-  }
-  if (!j.contains("flows") || !j["flows"].is_array()) throw ParseError(path, 0, "key 'flows': expected an array");
-  std::vector<storage::Polyline> flows;
-  for (std::size_t i = 0; i < j["flows"].size(); ++i) {
-    const nlohmann::json& f = j["flows"][i];
-    if (!f.contains("path_m") || !f["path_m"].is_array() || f["path_m"].empty()) {
-      throw ParseError(path, 0, "flows[" + std::to_string(i) + "].path_m: expected a non-empty array of [x, y]");
-    }
-    storage::Polyline line;
-    for (const nlohmann::json& p : f["path_m"]) {
-      if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
-        throw ParseError(path, 0, "flows[" + std::to_string(i) + "].path_m: expected [x, y] numbers");
-      }
-      line.emplace_back(p[0].get<double>(), p[1].get<double>());
-    }
-    flows.push_back(std::move(line));
-  }
-  return flows;
-}
 
 int run_eval_storage(const EvalStorageArgs& args) {
   if (!(args.flow_halfwidth_m >= 0)) {
@@ -69,9 +39,10 @@ int run_eval_storage(const EvalStorageArgs& args) {
     if (goods.cells[i] >= 65) structure.cells[i] = OccupancyGrid::kOccupied;
   }
   const OccupancyGrid clutter = read_map_server_yaml(args.truth_dir + "/clutter.yaml");
-  const std::vector<storage::Polyline> flows = read_people_flows(args.truth_dir + "/people_flows.json");
+  std::vector<Eigen::Vector2d> people_m;
+  for (const PersonObservation& o : read_thor_csv(args.tracks_csv)) people_m.emplace_back(o.x_m, o.y_m);
   const storage::StorageEvaluation e =
-      storage::evaluate_storage(storage_mask, truth, structure, clutter, flows, args.flow_halfwidth_m);
+      storage::evaluate_storage(storage_mask, truth, structure, clutter, people_m, args.flow_halfwidth_m);
   const double a = e.cell_area_m2;
   if (args.json) {
     nlohmann::ordered_json j;
@@ -87,11 +58,11 @@ int run_eval_storage(const EvalStorageArgs& args) {
     std::printf("%s\n", j.dump().c_str());
     return 0;
   }
-  std::printf("storage %.1f m2: on racks or walls %.2f m2, on clutter %.2f m2, on walking flows (within %.2f m) %.2f m2, "
+  std::printf("storage %.1f m2: on racks or walls %.2f m2, on clutter %.2f m2, where people walked (within %.2f m) %.2f m2, "
               "outside the halls %.2f m2\n",
               e.storage_cells * a, e.on_structure * a, e.on_clutter * a, args.flow_halfwidth_m, e.on_flow * a,
               e.unknown_in_truth * a);
-  std::printf("free and quiet: %.1f %%; nearest walking flow %.2f m, nearest structure %.2f m\n",
+  std::printf("free and quiet: %.1f %%; nearest walked cell %.2f m, nearest structure %.2f m\n",
               100.0 * e.free_and_quiet_share(), e.min_distance_to_flow_m, e.min_distance_to_structure_m);
   return 0;
 }
@@ -103,7 +74,9 @@ Tool add_eval_storage(CLI::App& app) {
   auto args = std::make_shared<EvalStorageArgs>();
   command->add_option("storage", args->storage_yaml, "storage_mask.yaml (semmap storage), in the truth's frame")->required();
   command->add_option("--truth", args->truth_dir, "the simulator's ground_truth/ folder")->required();
-  command->add_option("--flow-halfwidth", args->flow_halfwidth_m, "a walking flow covers this far from its path, m")
+  command->add_option("--tracks", args->tracks_csv, "the simulator's people/tracks.csv (every walker's true positions)")
+      ->required();
+  command->add_option("--flow-halfwidth", args->flow_halfwidth_m, "floor this close to a walker's position counts as walked on, m")
       ->capture_default_str();
   command->add_flag("--json", args->json, "one JSON object");
   return {command, [=] { return run_eval_storage(*args); }};

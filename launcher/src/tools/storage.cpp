@@ -22,15 +22,6 @@ struct StorageArgs {
   int png_size = 3000;
 };
 
-// The flow map's locations and their intensity p; the lattice step is the map's (inferred from
-// the CSV's spacing when read from a file).
-storage::FlowInput flow_input(const flow::CliffMap& cliff) {
-  storage::FlowInput input;
-  input.cell_m = cliff.grid_m > 0 ? cliff.grid_m : 1.0;
-  for (const flow::CliffLocation& l : cliff.locations) input.locations.push_back({l.position_m, l.p});
-  return input;
-}
-
 int run_storage(StorageArgs args) {
   args.options.busy_share = args.busy_percent / 100.0;
   if (auto e = args.options.Validate()) {
@@ -48,7 +39,7 @@ int run_storage(StorageArgs args) {
   std::optional<storage::FlowInput> flow;
   if (!args.flow_csv.empty()) {
     const flow::CliffMap cliff = flow::read_cliff_csv(args.flow_csv);
-    flow = flow_input(cliff);
+    flow = storage::flow_input(cliff);
     std::printf("flow %s: %zu locations, %.2f m grid\n", args.flow_csv.c_str(), cliff.locations.size(), flow->cell_m);
   }
   std::vector<PickSlot> slots;

@@ -24,6 +24,7 @@ Tool add_optimize(CLI::App& app);
 Tool add_occupancy(CLI::App& app);
 Tool add_eval_shelves(CLI::App& app);
 Tool add_shelves(CLI::App& app);
+Tool add_storage(CLI::App& app);
 Tool add_eval_storage(CLI::App& app);
 Tool add_declutter(CLI::App& app);
 Tool add_eval_declutter(CLI::App& app);

@@ -28,6 +28,12 @@ struct CliffOptions {
   // deviation.
   double bandwidth_heading_rad = 0.0;
   double bandwidth_speed_mps = 0.0;
+  // Spread floor (standard deviations) of the data, the kernel and every fitted component: a flow
+  // where everybody walks the same line at the same speed (a simulation, a conveyor of people)
+  // has no spread, and without a floor it would get no component at all. Real tracks spread far
+  // more (THÖR1: tens of degrees), so the floor does not bind there.
+  double min_std_heading_rad = 0.02;  // ~1.1 deg
+  double min_std_speed_mps = 0.02;
   double mean_shift_stop_fraction = 1e-3;  // a shift below this share of the kernel has converged
   int mean_shift_max_iterations = 1000;    // per point (the reference has no cap)
   // EM on the semi-wrapped mixture (the reference's values).

@@ -6,7 +6,8 @@
 //
 // Method, on the decluttered grid's cells:
 //   blocked  = occupied (>= 65) or unknown cells, busy cells, and each pick-slot's footprint grown
-//              by slot_access_m on its open sides (the aisle a forklift picks from);
+//              by slot_access_m on every side (the aisle a forklift picks from, and its mouth past
+//              the rack's end);
 //   busy     = traversable cells whose flow intensity is > 0 and within the top busy_share of the
 //              traversable area (the seed forbids the top 10 % most visited locations);
 //   centres  = free cells at least clearance_m + pallet half-diagonal from every blocked cell: a
@@ -24,6 +25,7 @@
 #include "semmap/core/occupancy_grid.hpp"
 #include "semmap/core/options.hpp"
 #include "semmap/core/pick_slots.hpp"
+#include "semmap/flow/cliff_map.hpp"
 
 namespace semmap::storage {
 
@@ -50,6 +52,9 @@ struct FlowInput {
   double cell_m = 1.0;                   // edge of the flow map's square cells
   std::vector<FlowIntensity> locations;
 };
+
+// A CLiFF-map's locations with their p; the cell is the map's lattice step (1 m when unknown).
+FlowInput flow_input(const flow::CliffMap& cliff);
 
 struct StorageRegion {
   int id = 0;                            // 1-based, largest region first
