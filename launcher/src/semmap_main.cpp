@@ -22,7 +22,10 @@ int main(int argc, char** argv) {
       semmap::tools::add_occupancy(app),
       semmap::tools::add_shelves(app),
       semmap::tools::add_eval_shelves(app),
+      semmap::tools::add_eval_storage(app),
       semmap::tools::add_declutter(app),
+      semmap::tools::add_eval_declutter(app),
+      semmap::tools::add_flow(app),
   };
   try {
     app.parse(argc, argv);

@@ -24,6 +24,9 @@ Tool add_optimize(CLI::App& app);
 Tool add_occupancy(CLI::App& app);
 Tool add_eval_shelves(CLI::App& app);
 Tool add_shelves(CLI::App& app);
+Tool add_eval_storage(CLI::App& app);
 Tool add_declutter(CLI::App& app);
+Tool add_eval_declutter(CLI::App& app);
+Tool add_flow(CLI::App& app);
 
 }  // namespace semmap::tools
