@@ -3,9 +3,13 @@
 # keyframes.tum, keyframes/, graph.g2o, map.pcd), the occupancy component raytraces the keyframes
 # into the 2D navigation map (output/demo/occupancy/: occupancy.yaml + .pgm, occupancy.png), the
 # shelves component finds racks and pick-slots in the map cloud (output/demo/shelves/: slots.json
-# + .geojson, overlay.png), and a recorder writes what is published to output/demo/: lidar scans,
-# wheel odometry, people detections, the ground-truth trajectory, the lidar odometry, the
-# optimised poses, the map cloud, the occupancy grid and the pick-slots.
+# + .geojson, overlay.png), the declutter component removes clutter from the 2D map by ROSE
+# (output/demo/declutter/), the flow component turns the people detections into a CLiFF-map
+# (output/demo/flow/: cliff.csv, flow.png), the storage component suggests temporary pallet
+# storage from those and the pick-slots (output/demo/storage/), and a recorder writes what is
+# published to output/demo/: lidar scans, wheel odometry, people detections, the ground-truth
+# trajectory, the lidar odometry, the optimised poses, the map cloud, the occupancy grid and the
+# pick-slots.
 # Everything stays on this machine (shared memory and UDP on 127.0.0.1).
 dds:
   domain_id: 0            # $SEMMAP_DOMAIN_ID overrides
@@ -46,6 +50,21 @@ robots:
         type: occupancy
         params:
           out_dir: ../output/demo/occupancy
+      - name: declutter
+        type: declutter
+        params:
+          period_s: 2              # the grid changes every keyframe; ROSE takes ~0.1 s
+          out_dir: ../output/demo/declutter
+      - name: flow
+        type: flow
+        params:
+          period_s: 2
+          out_dir: ../output/demo/flow
+      - name: storage
+        type: storage
+        params:
+          period_s: 2
+          out_dir: ../output/demo/storage
       - name: recorder
         type: recorder
         params:

@@ -64,7 +64,9 @@ std::vector<double> orientation_profile(const cv::Mat& spectrum, int bins) {
 
 double wrap_pi(double a) {
   a = std::fmod(a, M_PI);
-  return a < 0 ? a + M_PI : a;
+  if (a < 0) a += M_PI;
+  // -1e-16 lands just below pi: a direction along x is 0, not 180 deg (printed rounded).
+  return a >= M_PI - 1e-9 ? 0.0 : a;
 }
 
 }  // namespace
