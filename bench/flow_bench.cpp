@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
                 reference.component_count(), best_ms, repeat);
     for (const auto& n : build.notes) std::printf("note: %s\n", n.c_str());
 
-    Stats ours, any_major, plain_mean, ours_vs_mean, reference_ambiguity;
+    Stats ours, ours_axis, any_major, plain_mean, ours_vs_mean, reference_ambiguity;
     std::size_t semmap_only = 0;
     for (const CliffLocation& l : build.map.locations) {
       const auto* s = l.strongest();
@@ -126,6 +126,9 @@ int main(int argc, char** argv) {
       }
       const double ref_heading = r->strongest()->heading_rad;
       ours.angles.push_back(angle_deg(s->heading_rad, ref_heading));
+      // The corridor's axis, whichever way along it is stronger: in a two-way corridor the
+      // strongest direction flips with a few more walkers one way.
+      ours_axis.angles.push_back(std::min(ours.angles.back(), 180.0 - ours.angles.back()));
       double sx = 0.0, sy = 0.0;
       for (const auto& o : people) {
         if (o.speed_mps < options.still_speed_mps || (Eigen::Vector2d(o.x_m, o.y_m) - l.position_m).norm() > radius) continue;
@@ -144,6 +147,7 @@ int main(int argc, char** argv) {
       reference_ambiguity.angles.push_back(angle_deg(alt, ref_heading));
     }
     ours.print("semmap strongest vs reference strongest");
+    ours_axis.print("  the same, as axes (mod 180 deg)");
     any_major.print("semmap strongest vs nearest reference w>=0.2");
     plain_mean.print("circular mean of the observations vs reference");
     ours_vs_mean.print("circular mean of the observations vs semmap");
