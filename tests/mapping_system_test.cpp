@@ -1,12 +1,16 @@
 // The mapping components under the launcher: sim -> odometry -> pose_graph -> occupancy and
-// shelves, recorded, all real processes over Fast DDS on the test's own domain.
+// shelves -> declutter -> storage (with flow from the simulated people), recorded, all real
+// processes over Fast DDS on the test's own domain.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "process_harness.hpp"
 #include "semmap/core/g2o.hpp"
@@ -15,6 +19,7 @@
 #include "semmap/core/pcd.hpp"
 #include "semmap/core/pick_slots.hpp"
 #include "semmap/core/tum.hpp"
+#include "semmap/flow/cliff_map.hpp"
 #include "semmap/mapping/trajectory_metrics.hpp"
 
 namespace semmap::testing {
@@ -22,6 +27,27 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
+
+// The version column (the second) of each row of a recorder's map log.
+std::vector<std::uint64_t> versions_of(const std::vector<std::string>& rows) {
+  std::vector<std::uint64_t> versions;
+  for (const std::string& row : rows) {
+    std::istringstream fields(row);
+    std::string stamp, version;
+    std::getline(fields, stamp, ',');
+    std::getline(fields, version, ',');
+    versions.push_back(std::stoull(version));
+  }
+  return versions;
+}
+
+// Versions 1, 2, ... as recorded: KEEP_LAST 1 may drop a version the recorder was too slow for, so
+// counting up from 1 (not necessarily by one).
+void expect_versions_from_one(const std::vector<std::uint64_t>& versions, const std::string& what) {
+  ASSERT_FALSE(versions.empty()) << what;
+  EXPECT_EQ(versions.front(), 1u) << what;
+  for (std::size_t i = 1; i < versions.size(); ++i) EXPECT_GT(versions[i], versions[i - 1]) << what << " row " << i;
+}
 
 TEST(MappingSystem, OdometryAndPoseGraphMapTheSimulatorsScans) {
   const std::string dir = make_temp_dir("mapping");
@@ -50,12 +76,17 @@ TEST(MappingSystem, OdometryAndPoseGraphMapTheSimulatorsScans) {
              "        params: {out_dir: " + dir + "/occupancy, publish_period_s: 0.5}\n"
              "      - type: declutter\n"
              "        params: {period_s: 1, out_dir: " + dir + "/declutter}\n"
+             "      - type: flow\n"
+             "        params: {period_s: 2, out_dir: " + dir + "/flow}\n"
+             "      - type: storage\n"
+             "        params: {period_s: 1, out_dir: " + dir + "/storage}\n"
              "      - type: recorder\n"
              "        params:\n"
              "          out_dir: " + dir + "/out\n"
              "          topics: [{topic: semmap/keyframes, write_clouds: false}, {topic: semmap/odometry},\n"
              "                   {topic: semmap/poses}, {topic: semmap/map_cloud}, {topic: semmap/ground_truth},\n"
-             "                   {topic: semmap/occupancy}, {topic: semmap/pick_slots}]\n");
+             "                   {topic: semmap/occupancy}, {topic: semmap/pick_slots}, {topic: semmap/decluttered},\n"
+             "                   {topic: semmap/flow}, {topic: semmap/storage}]\n");
   LaunchedProcess launcher({launcher_path(), dir + "/launch.yaml"}, unique_domain_id(), dir + "/launch.log");
   ASSERT_EQ(launcher.wait(150s), 0) << launcher.log();
 
@@ -140,6 +171,47 @@ TEST(MappingSystem, OdometryAndPoseGraphMapTheSimulatorsScans) {
   EXPECT_TRUE(fs::exists(dir + "/declutter/removed.png"));
   EXPECT_NE(launcher.log().find("robot1/declutter"), std::string::npos) << launcher.log();
   EXPECT_GT(fs::file_size(dir + "/shelves/overlay.png"), 0u);
+
+  // The recorder got the decluttered grids, versions from 1; its copy of the latest is the grid
+  // the component wrote on stop.
+  expect_versions_from_one(versions_of(csv_rows(dir + "/out/robot1/decluttered.csv")), "decluttered.csv");
+  const OccupancyGrid decluttered_recorded = read_map_server_yaml(dir + "/out/robot1/decluttered.yaml");
+  EXPECT_EQ(decluttered_recorded.width, decluttered.width);
+  EXPECT_EQ(decluttered_recorded.height, decluttered.height);
+  EXPECT_TRUE(decluttered_recorded.cells == decluttered.cells);
+
+  // The storage component suggested regions on the decluttered map (published from version 1);
+  // the recorder's copy of the latest holds the regions it wrote on stop.
+  expect_versions_from_one(versions_of(csv_rows(dir + "/out/robot1/storage.csv")), "storage.csv");
+  const nlohmann::json storage_recorded = nlohmann::json::parse(read_file(dir + "/out/robot1/storage.json"));
+  const nlohmann::json storage_on_stop = nlohmann::json::parse(read_file(dir + "/storage/storage.json"));
+  ASSERT_EQ(storage_recorded.at("regions").size(), storage_on_stop.at("regions").size()) << storage_on_stop.dump();
+  for (std::size_t i = 0; i < storage_on_stop.at("regions").size(); ++i) {
+    EXPECT_EQ(storage_recorded["regions"][i].at("id"), storage_on_stop["regions"][i].at("id"));
+    EXPECT_NEAR(storage_recorded["regions"][i].at("area_m2").get<double>(),
+                storage_on_stop["regions"][i].at("area_m2").get<double>(), 1e-9);
+  }
+  EXPECT_NEAR(storage_recorded.at("storage_area_m2").get<double>(), storage_on_stop.at("storage_area_m2").get<double>(),
+              1e-9);
+  EXPECT_TRUE(fs::exists(dir + "/storage/storage_mask.yaml"));
+  EXPECT_TRUE(fs::exists(dir + "/storage/storage.png"));
+
+  // Flow: 20 s along the first aisle may see few or no people, so only what is sure: the component
+  // ran, and when it fitted a map with locations (cliff.csv on stop) the recorder has that map.
+  EXPECT_NE(launcher.log().find("robot1/flow: started"), std::string::npos) << launcher.log();
+  if (fs::exists(dir + "/out/robot1/flow.csv")) {
+    expect_versions_from_one(versions_of(csv_rows(dir + "/out/robot1/flow.csv")), "flow.csv");
+  }
+  if (fs::exists(dir + "/flow/cliff.csv")) {
+    const flow::CliffMap flow_on_stop = flow::read_cliff_csv(dir + "/flow/cliff.csv");
+    const flow::CliffMap flow_recorded = flow::read_cliff_csv(dir + "/out/robot1/flow_cliff.csv");
+    ASSERT_EQ(flow_recorded.locations.size(), flow_on_stop.locations.size());
+    EXPECT_EQ(flow_recorded.component_count(), flow_on_stop.component_count());
+    for (std::size_t i = 0; i < flow_on_stop.locations.size(); ++i) {
+      EXPECT_NEAR((flow_recorded.locations[i].position_m - flow_on_stop.locations[i].position_m).norm(), 0.0, 1e-9);
+      EXPECT_NEAR(flow_recorded.locations[i].p, flow_on_stop.locations[i].p, 1e-9);
+    }
+  }
   fs::remove_all(dir);
 }
 

@@ -1,9 +1,12 @@
 // The recorder component: writes what arrives on the named topics to disk, per robot:
 // point clouds as PCD + index.csv, trajectories and keyframe poses as TUM, status as CSV, the
-// occupancy grid as map_server YAML + PGM (the latest) and one CSV line per version, pick-slots as
-// pick-slot JSON + GeoJSON (the latest) and one CSV line per version.
+// occupancy and the decluttered grid as map_server YAML + PGM (the latest), pick-slots as pick-slot
+// JSON, the flow map as CLiFF-map CSV, storage regions as JSON (each the latest), and for each of
+// these one CSV line per version.
 #include "recorder_node.hpp"
 
+#include <semmap/msg/DeclutteredGridPubSubTypes.h>
+#include <semmap/msg/FlowMapPubSubTypes.h>
 #include <semmap/msg/KeyframePubSubTypes.h>
 #include <semmap/msg/OccupancyGridPubSubTypes.h>
 #include <semmap/msg/OdometryPubSubTypes.h>
@@ -11,13 +14,20 @@
 #include <semmap/msg/PickSlotsPubSubTypes.h>
 #include <semmap/msg/PointCloudPubSubTypes.h>
 #include <semmap/msg/StatusPubSubTypes.h>
+#include <semmap/msg/StorageRegionsPubSubTypes.h>
 #include <semmap/msg/TrajectoryPubSubTypes.h>
 
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
+#include "declutter_convert.hpp"
+#include "flow_convert.hpp"
+#include "semmap/core/format.hpp"
 #include "semmap/core/map_server.hpp"
 #include "semmap/core/pick_slots.hpp"
 #include "semmap/core/tum.hpp"
@@ -37,6 +47,40 @@ std::string csv_quoted(const std::string& text) {
   std::string out;
   for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
   return out;
+}
+
+// The regions and areas of a StorageRegions sample, in storage.json's names (docs/formats.md).
+std::string storage_regions_json(const msg::StorageRegions& m) {
+  nlohmann::ordered_json out;
+  out["frame"] = m.header().frame_id();
+  out["version"] = m.version();
+  out["used_flow"] = m.used_flow();
+  out["busy_intensity_threshold"] = m.busy_intensity_threshold();
+  out["traversable_area_m2"] = m.traversable_area_m2();
+  out["busy_area_m2"] = m.busy_area_m2();
+  out["storage_area_m2"] = m.storage_area_m2();
+  out["regions"] = nlohmann::ordered_json::array();
+  for (const msg::StorageRegion& region : m.regions()) {
+    nlohmann::ordered_json polygon = nlohmann::ordered_json::array();
+    for (const msg::Point2& p : region.polygon()) polygon.push_back({p.x(), p.y()});
+    out["regions"].push_back({{"id", region.id()},
+                              {"area_m2", region.area_m2()},
+                              {"centroid", {region.centroid().x(), region.centroid().y()}},
+                              {"polygon", polygon}});
+  }
+  return out.dump(1) + "\n";
+}
+
+// Replaces path's content whole (a reader never sees half a file from an earlier, longer write).
+void write_text_file(const std::string& path, const std::string& text) {
+  const std::string partial = path + ".partial";
+  {
+    std::ofstream out(partial);
+    if (!out) throw std::runtime_error(partial + ": cannot open for writing");
+    out << text;
+    if (!out) throw std::runtime_error(partial + ": write failed");
+  }
+  std::filesystem::rename(partial, path);
 }
 
 class RecorderNode : public runtime::Component {
@@ -156,6 +200,59 @@ class RecorderNode : public runtime::Component {
               },
               filter, on_error));
           break;
+        case runtime::MessageKind::kDeclutteredGrid:
+          decluttered_readers_.push_back(std::make_unique<runtime::Reader<msg::DeclutteredGridPubSubType>>(
+              context.participant, known.spec,
+              [this, name](const msg::DeclutteredGrid& m) {
+                const OccupancyGrid grid = declutter::from_msg(m).decluttered;
+                {
+                  std::lock_guard<std::mutex> lock(mutex_);
+                  write_map_server(robot_dir(m.robot_id()) + "/" + name + ".yaml", grid);  // map-like: the latest
+                }
+                text_log(m.robot_id(), name + ".csv",
+                         "stamp_ns,version,input_version,width,height,threshold,occupied_cells,removed_cells")
+                    .append(std::to_string(m.header().stamp_ns()) + "," + std::to_string(m.version()) + "," +
+                            std::to_string(m.input_version()) + "," + std::to_string(grid.width) + "," +
+                            std::to_string(grid.height) + "," + format_number(m.threshold()) + "," +
+                            std::to_string(m.occupied_cells()) + "," + std::to_string(m.removed_cells()));
+                counters_.samples_in++;
+              },
+              filter, on_error));
+          break;
+        case runtime::MessageKind::kFlowMap:
+          flow_readers_.push_back(std::make_unique<runtime::Reader<msg::FlowMapPubSubType>>(
+              context.participant, known.spec,
+              [this, name](const msg::FlowMap& m) {
+                const flow::CliffMap map = flow::from_msg(m);
+                {
+                  std::lock_guard<std::mutex> lock(mutex_);
+                  // map-like: the latest, in the CLiFF-map CSV the flow component writes (cliff.csv)
+                  flow::write_cliff_csv(robot_dir(m.robot_id()) + "/" + name + "_cliff.csv", map);
+                }
+                text_log(m.robot_id(), name + ".csv", "stamp_ns,version,locations,components,observations")
+                    .append(std::to_string(m.header().stamp_ns()) + "," + std::to_string(m.version()) + "," +
+                            std::to_string(map.locations.size()) + "," + std::to_string(map.component_count()) + "," +
+                            std::to_string(m.observations()));
+                counters_.samples_in++;
+              },
+              filter, on_error));
+          break;
+        case runtime::MessageKind::kStorageRegions:
+          storage_readers_.push_back(std::make_unique<runtime::Reader<msg::StorageRegionsPubSubType>>(
+              context.participant, known.spec,
+              [this, name](const msg::StorageRegions& m) {
+                {
+                  std::lock_guard<std::mutex> lock(mutex_);
+                  write_text_file(robot_dir(m.robot_id()) + "/" + name + ".json", storage_regions_json(m));  // the latest
+                }
+                text_log(m.robot_id(), name + ".csv", "stamp_ns,version,regions,storage_area_m2,used_flow")
+                    .append(std::to_string(m.header().stamp_ns()) + "," + std::to_string(m.version()) + "," +
+                            std::to_string(m.regions().size()) + "," + format_number(m.storage_area_m2()) + "," +
+                            (m.used_flow() ? "1" : "0"));
+                counters_.samples_in++;
+              },
+              filter, on_error));
+          break;
         case runtime::MessageKind::kStatus:
           status_readers_.push_back(std::make_unique<runtime::Reader<msg::StatusPubSubType>>(
               context.participant, known.spec,
@@ -188,6 +285,9 @@ class RecorderNode : public runtime::Component {
     people_readers_.clear();
     grid_readers_.clear();
     slots_readers_.clear();
+    decluttered_readers_.clear();
+    flow_readers_.clear();
+    storage_readers_.clear();
     std::lock_guard<std::mutex> lock(mutex_);
     for (auto& [key, log] : cloud_logs_) log->flush();
     if (status_csv_.is_open()) status_csv_.flush();
@@ -245,6 +345,9 @@ class RecorderNode : public runtime::Component {
   std::vector<std::unique_ptr<runtime::Reader<msg::PeopleDetectionsPubSubType>>> people_readers_;
   std::vector<std::unique_ptr<runtime::Reader<msg::OccupancyGridPubSubType>>> grid_readers_;
   std::vector<std::unique_ptr<runtime::Reader<msg::PickSlotsPubSubType>>> slots_readers_;
+  std::vector<std::unique_ptr<runtime::Reader<msg::DeclutteredGridPubSubType>>> decluttered_readers_;
+  std::vector<std::unique_ptr<runtime::Reader<msg::FlowMapPubSubType>>> flow_readers_;
+  std::vector<std::unique_ptr<runtime::Reader<msg::StorageRegionsPubSubType>>> storage_readers_;
 };
 
 }  // namespace

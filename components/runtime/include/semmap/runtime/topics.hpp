@@ -33,13 +33,11 @@ inline const TopicSpec kMapCloud{"semmap/map_cloud", "map"};
 inline const TopicSpec kOccupancy{"semmap/occupancy", "map"};
 // Racks and pick-slots of the shelves component (semmap::msg::PickSlots), map-like.
 inline const TopicSpec kPickSlots{"semmap/pick_slots", "map"};
-// The occupancy map after ROSE decluttering (semmap::msg::DeclutteredGrid), map-like. Not in
-// known_topics() yet: the recorder has no MessageKind for it.
+// The occupancy map after ROSE decluttering (semmap::msg::DeclutteredGrid), map-like.
 inline const TopicSpec kDecluttered{"semmap/decluttered", "map"};
 // People detected by a robot's detector (semmap::msg::PeopleDetections).
 inline const TopicSpec kPeople{"semmap/people", "stream"};
-// The flow component's CLiFF-map of people's motion (semmap::msg::FlowMap), map-like. Not in
-// known_topics() yet (the recorder does not record it).
+// The flow component's CLiFF-map of people's motion (semmap::msg::FlowMap), map-like.
 inline const TopicSpec kFlow{"semmap/flow", "map"};
 // Suggested temporary pallet storage of the storage component (semmap::msg::StorageRegions),
 // map-like.
@@ -49,7 +47,19 @@ inline const TopicSpec kStatus{"semmap/status", "map"};
 }  // namespace topics
 
 // The IDL type a topic carries.
-enum class MessageKind { kPointCloud, kTrajectory, kKeyframe, kStatus, kOdometry, kPeople, kOccupancyGrid, kPickSlots };
+enum class MessageKind {
+  kPointCloud,
+  kTrajectory,
+  kKeyframe,
+  kStatus,
+  kOdometry,
+  kPeople,
+  kOccupancyGrid,
+  kPickSlots,
+  kDeclutteredGrid,
+  kFlowMap,
+  kStorageRegions
+};
 
 struct KnownTopic {
   TopicSpec spec;
@@ -68,7 +78,10 @@ inline std::vector<KnownTopic> known_topics() {
           {topics::kPoses, MessageKind::kTrajectory},
           {topics::kMapCloud, MessageKind::kPointCloud},
           {topics::kOccupancy, MessageKind::kOccupancyGrid},
-          {topics::kPickSlots, MessageKind::kPickSlots}};
+          {topics::kPickSlots, MessageKind::kPickSlots},
+          {topics::kDecluttered, MessageKind::kDeclutteredGrid},
+          {topics::kFlow, MessageKind::kFlowMap},
+          {topics::kStorage, MessageKind::kStorageRegions}};
 }
 
 inline std::optional<KnownTopic> find_known_topic(const std::string& name) {
