@@ -8,8 +8,8 @@
 # (output/demo/flow/: cliff.csv, flow.png), the storage component suggests temporary pallet
 # storage from those and the pick-slots (output/demo/storage/), and a recorder writes what is
 # published to output/demo/: lidar scans, wheel odometry, people detections, the ground-truth
-# trajectory, the lidar odometry, the optimised poses, the map cloud, the occupancy grid and the
-# pick-slots.
+# trajectory, the lidar odometry, the optimised poses, the map cloud, the occupancy grid, the
+# pick-slots, the decluttered grid, the flow map and the storage regions.
 # Everything stays on this machine (shared memory and UDP on 127.0.0.1).
 dds:
   domain_id: 0            # $SEMMAP_DOMAIN_ID overrides
@@ -79,3 +79,6 @@ robots:
             - {topic: semmap/map_cloud}
             - {topic: semmap/occupancy}
             - {topic: semmap/pick_slots}
+            - {topic: semmap/decluttered}
+            - {topic: semmap/flow}
+            - {topic: semmap/storage}
