@@ -12,14 +12,16 @@
 #include <zlib.h>
 
 #include "semmap/core/io_error.hpp"
+#include "semmap/core/text_fields.hpp"
 
 namespace semmap {
 namespace {
 
+using text::is_blank;
+using text::parse_finite;
+
 constexpr double kPi = 3.14159265358979323846;
 constexpr std::size_t kMaxInflatedBytes = std::size_t{1} << 30;  // a gzip bomb stops here, not in the allocator
-
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
 void split_words(std::string_view line, std::vector<std::string_view>& words) {
   words.clear();
@@ -30,13 +32,6 @@ void split_words(std::string_view line, std::vector<std::string_view>& words) {
     while (i < line.size() && !is_blank(line[i])) ++i;
     if (i > begin) words.push_back(line.substr(begin, i - begin));
   }
-}
-
-// std::from_chars: locale-independent, and it takes the whole word or nothing (no "0x10", no "1,2").
-bool parse_finite(std::string_view word, double& value) {
-  const char* end = word.data() + word.size();
-  const auto [ptr, ec] = std::from_chars(word.data(), end, value);
-  return ec == std::errc() && ptr == end && std::isfinite(value);
 }
 
 class LineParser {

@@ -9,26 +9,16 @@
 #include <utility>
 
 #include "semmap/core/io_error.hpp"
+#include "semmap/core/text_fields.hpp"
 
 namespace semmap {
 namespace {
 
+using text::is_blank;
+using text::parse_finite;
+using text::trim;
+
 constexpr double kMaxExactInteger = 9007199254740992.0;  // 2^53: above it a double skips integers
-
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-// std::from_chars: locale-independent, and it takes the whole word or nothing (no "0x10", no "1e").
-bool parse_finite(std::string_view word, double& value) {
-  const char* end = word.data() + word.size();
-  const auto [ptr, ec] = std::from_chars(word.data(), end, value);
-  return ec == std::errc() && ptr == end && std::isfinite(value);
-}
 
 bool parse_integer(std::string_view word, std::int64_t& value) {
   const char* end = word.data() + word.size();

@@ -8,6 +8,7 @@
 #include <system_error>
 #include <utility>
 
+#include "semmap/core/text_fields.hpp"
 #include "semmap/core/io_error.hpp"
 #include "semmap/flow/cliff_map.hpp"
 
@@ -29,22 +30,11 @@ std::size_t CliffMap::component_count() const {
 
 namespace {
 
+using text::parse_finite;
+using text::trim;
+
 constexpr const char* kColumns[11] = {"x",    "y",    "theta", "rho", "cov1",         "cov2",
                                       "cov3", "cov4", "w",     "motion_ratio", "observation_ratio"};
-
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-bool parse_finite(std::string_view word, double& value) {
-  const char* end = word.data() + word.size();
-  const auto [ptr, ec] = std::from_chars(word.data(), end, value);
-  return ec == std::errc() && ptr == end && std::isfinite(value);
-}
 
 std::string quoted(std::string_view word) { return "'" + std::string(word) + "'"; }
 
