@@ -229,9 +229,14 @@ TEST(System, KilledComponentProcessIsRestartedAndTheFlowResumes) {
   EXPECT_TRUE(restarted_from_zero);
 
   // Heartbeats of both components, the player's from its own process, arrive on semmap/status.
-  const std::string status = read_file(dir + "/out/status.csv");
-  EXPECT_NE(status.find(",robot1,player,player,1,"), std::string::npos) << status;
-  EXPECT_NE(status.find(",robot1,recorder,recorder,1,"), std::string::npos) << status;
+  // They come once a second: on a loaded machine the first player process can be killed before
+  // its first one, so wait for them rather than read once.
+  const std::string status_csv = dir + "/out/status.csv";
+  const auto has_heartbeat = [&](const char* row) {
+    return fs::exists(status_csv) && read_file(status_csv).find(row) != std::string::npos;
+  };
+  EXPECT_TRUE(eventually([&] { return has_heartbeat(",robot1,player,player,1,"); }, 15s)) << read_file(status_csv);
+  EXPECT_TRUE(eventually([&] { return has_heartbeat(",robot1,recorder,recorder,1,"); }, 15s)) << read_file(status_csv);
 
   std::smatch restarted;
   const std::string after = launcher.log();
