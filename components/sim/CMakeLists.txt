@@ -8,6 +8,7 @@ semmap_add_library(sim
 target_include_directories(semmap_sim SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 semmap_add_test(sim_raycaster_tests SOURCES tests/raycaster_test.cpp LIBS semmap::sim)
-semmap_add_test(sim_tests SOURCES tests/world_test.cpp tests/simulation_test.cpp tests/people_test.cpp LIBS semmap::sim)
+semmap_add_test(sim_tests SOURCES tests/world_test.cpp tests/simulation_test.cpp tests/people_test.cpp tests/truth_layers_test.cpp
+  LIBS semmap::sim)
 
 semmap_add_node(sim SOURCES node/sim_node.cpp)

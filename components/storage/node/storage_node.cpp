@@ -183,7 +183,8 @@ class StorageNode : public runtime::Component {
     m.header().frame_id("map");
     to_msg(result, m);
     const bool changed = version_ == 0 || m.mask() != published_.mask() || m.used_flow() != published_.used_flow() ||
-                         m.width() != published_.width() || m.height() != published_.height();
+                         m.width() != published_.width() || m.height() != published_.height() ||
+                         m.resolution_m() != published_.resolution_m() || m.origin() != published_.origin();
     context_->logger.info(std::to_string(result.regions.size()) + " storage regions, " +
                           format_number(result.storage_area_m2) + " m2" +
                           (result.used_flow ? "" : " (no flow yet)") + (changed ? "" : ", unchanged"));

@@ -12,8 +12,9 @@
 namespace semmap::storage {
 
 StorageEvaluation evaluate_storage(const OccupancyGrid& storage, const OccupancyGrid& truth_map,
-                                   const OccupancyGrid& structure, const OccupancyGrid& clutter,
-                                   const std::vector<Eigen::Vector2d>& people_m, double flow_halfwidth_m) {
+                                   const OccupancyGrid& structure, const OccupancyGrid& rack_goods,
+                                   const OccupancyGrid& clutter, const std::vector<Eigen::Vector2d>& people_m,
+                                   double flow_halfwidth_m) {
   StorageEvaluation e;
   e.cell_area_m2 = storage.resolution_m * storage.resolution_m;
   e.min_distance_to_flow_m = std::numeric_limits<double>::infinity();
@@ -34,7 +35,8 @@ StorageEvaluation evaluate_storage(const OccupancyGrid& storage, const Occupancy
   cv::Mat structure_cells(storage.height, storage.width, CV_8U, cv::Scalar(0));
   for (int y = 0; y < storage.height; ++y) {
     for (int x = 0; x < storage.width; ++x) {
-      if (occupancy::reference_label(storage, x, y, structure) == OccupancyGrid::kOccupied) {
+      if (occupancy::reference_label(storage, x, y, structure) == OccupancyGrid::kOccupied ||
+          occupancy::reference_label(storage, x, y, rack_goods) == OccupancyGrid::kOccupied) {
         structure_cells.at<std::uint8_t>(y, x) = 255;
       }
     }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <string>
 #include <utility>
 #include <stdexcept>
 
@@ -18,8 +19,13 @@ std::optional<OptionError> StorageOptions::Validate() const {
   if (auto e = require_in_range("busy_share", busy_share, 0.0, 1.0)) return e;
   if (auto e = require_non_negative("slot_access_m", slot_access_m)) return e;
   if (auto e = require_non_negative("min_region_area_m2", min_region_area_m2)) return e;
-  for (double v : {pallet_length_m, pallet_width_m, clearance_m, slot_access_m, min_region_area_m2}) {
-    if (!std::isfinite(v)) return OptionError{"pallet_length_m", "every length must be finite"};
+  const std::pair<const char*, double> lengths[] = {{"pallet_length_m", pallet_length_m},
+                                                    {"pallet_width_m", pallet_width_m},
+                                                    {"clearance_m", clearance_m},
+                                                    {"slot_access_m", slot_access_m},
+                                                    {"min_region_area_m2", min_region_area_m2}};
+  for (const auto& [field, v] : lengths) {
+    if (!std::isfinite(v)) return OptionError{field, "must be finite (got " + std::to_string(v) + ")"};
   }
   return std::nullopt;
 }
@@ -47,10 +53,13 @@ void for_cells_in_rectangle(const OccupancyGrid& grid, const Eigen::Vector2d& ce
   const Eigen::Vector2d d = center_m - Eigen::Vector2d(grid.origin_x_m, grid.origin_y_m);
   const double gx = (gc * d.x() + gs * d.y()) / grid.resolution_m, gy = (-gs * d.x() + gc * d.y()) / grid.resolution_m;
   const double r_cells = std::hypot(half_along_m, half_across_m) / grid.resolution_m + 1;
-  const int x0 = std::max(0, static_cast<int>(std::floor(gx - r_cells)));
-  const int x1 = std::min(grid.width - 1, static_cast<int>(std::ceil(gx + r_cells)));
-  const int y0 = std::max(0, static_cast<int>(std::floor(gy - r_cells)));
-  const int y1 = std::min(grid.height - 1, static_cast<int>(std::ceil(gy + r_cells)));
+  if (!std::isfinite(gx) || !std::isfinite(gy) || !std::isfinite(r_cells)) return;
+  // Clamped as doubles, so that a rectangle far outside the grid cannot overflow an int.
+  const auto clamp_to = [](double v, int hi) { return static_cast<int>(std::clamp(v, -1.0, static_cast<double>(hi))); };
+  const int x0 = std::max(0, clamp_to(std::floor(gx - r_cells), grid.width));
+  const int x1 = std::min(grid.width - 1, clamp_to(std::ceil(gx + r_cells), grid.width));
+  const int y0 = std::max(0, clamp_to(std::floor(gy - r_cells), grid.height));
+  const int y1 = std::min(grid.height - 1, clamp_to(std::ceil(gy + r_cells), grid.height));
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; ++x) {
       const Eigen::Vector2d p = grid.cell_centre_m(x, y) - center_m;
@@ -123,7 +132,7 @@ StorageResult find_storage(const OccupancyGrid& decluttered, const std::optional
   }
 
   // Busy: each traversable cell takes the intensity of the flow location whose square covers it.
-  if (flow) {
+  if (flow && !flow->locations.empty()) {
     result.used_flow = true;
     std::vector<double> intensity(n, 0.0);
     const double half_m = flow->cell_m / 2;
@@ -170,7 +179,8 @@ StorageResult find_storage(const OccupancyGrid& decluttered, const std::optional
         }
       }
     }
-    if (flow->locations.empty()) result.notes.push_back("the flow map has no locations: traversability alone is used");
+  } else if (flow) {
+    result.notes.push_back("the flow map has no locations: storage from traversability alone");
   } else {
     result.notes.push_back("no flow data: storage from traversability alone (people's paths are not avoided)");
   }
@@ -185,14 +195,14 @@ StorageResult find_storage(const OccupancyGrid& decluttered, const std::optional
   }
 
   // Centres: a pallet in any orientation with clearance around it. Cell distances are centre to
-  // centre; the free floor between a blocked cell's edge and this centre is half a cell less.
+  // centre; a blocked cell's nearest corner can be up to half a cell diagonal closer.
   const double reach_m = options.clearance_m + options.pallet_half_diagonal_m();
   const cv::Mat to_blocked = distance_to(decluttered, blocked, true);
   std::vector<std::uint8_t> centres(n, 0);
   bool any_centre = false;
   for (int y = 0; y < decluttered.height; ++y) {
     for (int x = 0; x < decluttered.width; ++x) {
-      if (to_blocked.at<float>(y, x) - 0.5 * decluttered.resolution_m >= reach_m) {
+      if (to_blocked.at<float>(y, x) - M_SQRT1_2 * decluttered.resolution_m >= reach_m) {
         centres[decluttered.index(x, y)] = 1;
         any_centre = true;
       }

@@ -37,7 +37,8 @@ TEST(StorageEvaluation, CountsStorageOnStructureClutterAndFlows) {
   std::vector<Eigen::Vector2d> people;  // walking along y = 5.02 (inside the row of centres 5.05)
   for (double x = 0.01; x < 10.0; x += 0.1) people.emplace_back(x, 5.02);
 
-  const StorageEvaluation e = evaluate_storage(storage, truth, structure, clutter, people, 0.45);
+  const OccupancyGrid goods = square_map(OccupancyGrid::kFree);
+  const StorageEvaluation e = evaluate_storage(storage, truth, structure, goods, clutter, people, 0.45);
   EXPECT_EQ(e.storage_cells, 200u);
   EXPECT_EQ(e.on_flow, 90u);        // rows with centres 4.65 .. 5.45: within 0.45 m of the walked row (5.05)
   EXPECT_EQ(e.on_structure, 20u);

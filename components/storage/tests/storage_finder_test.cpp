@@ -173,6 +173,26 @@ TEST(Storage, OptionsAreValidated) {
   FlowInput flow;
   flow.cell_m = 0;
   EXPECT_THROW(find_storage(hall(4, 4), flow, {}, {}), std::invalid_argument);
+  o = {};
+  o.clearance_m = INFINITY;
+  EXPECT_EQ(o.Validate()->field, "clearance_m");
+}
+
+TEST(Storage, AnEmptyFlowMapIsNoFlowAndFarAwayInputsAreHarmless) {
+  const OccupancyGrid g = hall(12, 8);
+  FlowInput empty;
+  const StorageResult r = find_storage(g, empty, {}, {});
+  EXPECT_FALSE(r.used_flow);
+  EXPECT_NE(r.notes.back().find("no locations"), std::string::npos);
+  // A flow location and a pick-slot 1e12 m away touch no cell (and overflow nothing).
+  FlowInput far;
+  far.locations.push_back({{1e12, -1e12}, 1.0});
+  PickSlot slot;
+  slot.center_m = {1e12, 1e12, 0};
+  const StorageResult f = find_storage(g, far, {slot}, {});
+  EXPECT_TRUE(f.used_flow);
+  EXPECT_EQ(f.busy_area_m2, 0.0);
+  EXPECT_NEAR(f.storage_area_m2, find_storage(g, std::nullopt, {}, {}).storage_area_m2, 1e-9);
 }
 
 }  // namespace

@@ -22,8 +22,10 @@ int run_eval_declutter(const EvalDeclutterArgs& args) {
   const OccupancyGrid input = read_map_server_yaml(args.input_yaml);
   const OccupancyGrid decluttered = read_map_server_yaml(args.decluttered_yaml);
   if (input.width != decluttered.width || input.height != decluttered.height ||
-      input.resolution_m != decluttered.resolution_m) {
-    std::cerr << "semmap eval-declutter: " << args.decluttered_yaml << " is not of " << args.input_yaml << "'s geometry\n";
+      input.resolution_m != decluttered.resolution_m || input.origin_x_m != decluttered.origin_x_m ||
+      input.origin_y_m != decluttered.origin_y_m || input.origin_yaw_rad != decluttered.origin_yaw_rad) {
+    std::cerr << "semmap eval-declutter: --decluttered " << args.decluttered_yaml << " is not of --input "
+              << args.input_yaml << "'s geometry (size, resolution, origin)\n";
     return 2;
   }
   const OccupancyGrid structure = read_map_server_yaml(args.truth_dir + "/structure.yaml");

@@ -28,21 +28,13 @@ int run_eval_storage(const EvalStorageArgs& args) {
   }
   const OccupancyGrid storage_mask = read_map_server_yaml(args.storage_yaml);
   const OccupancyGrid truth = read_map_server_yaml(args.truth_dir + "/map.yaml");
-  // Racks and walls: the structure layer with the goods stored on the racks.
-  OccupancyGrid structure = read_map_server_yaml(args.truth_dir + "/structure.yaml");
+  const OccupancyGrid structure = read_map_server_yaml(args.truth_dir + "/structure.yaml");
   const OccupancyGrid goods = read_map_server_yaml(args.truth_dir + "/rack_goods.yaml");
-  if (goods.cells.size() != structure.cells.size()) {
-    std::cerr << "semmap eval-storage: " << args.truth_dir << ": rack_goods.yaml and structure.yaml differ in size\n";
-    return 2;
-  }
-  for (std::size_t i = 0; i < goods.cells.size(); ++i) {
-    if (goods.cells[i] >= 65) structure.cells[i] = OccupancyGrid::kOccupied;
-  }
   const OccupancyGrid clutter = read_map_server_yaml(args.truth_dir + "/clutter.yaml");
   std::vector<Eigen::Vector2d> people_m;
   for (const PersonObservation& o : read_thor_csv(args.tracks_csv)) people_m.emplace_back(o.x_m, o.y_m);
   const storage::StorageEvaluation e =
-      storage::evaluate_storage(storage_mask, truth, structure, clutter, people_m, args.flow_halfwidth_m);
+      storage::evaluate_storage(storage_mask, truth, structure, goods, clutter, people_m, args.flow_halfwidth_m);
   const double a = e.cell_area_m2;
   if (args.json) {
     nlohmann::ordered_json j;

@@ -17,7 +17,7 @@ struct DeclutterEvaluation {
   std::size_t structure_kept = 0;
   std::size_t goods_cells = 0;       // occupied in the input, rack goods in the truth (and no other layer)
   std::size_t goods_removed = 0;
-  std::size_t clutter_cells = 0;     // occupied in the input, clutter in the truth (not structure)
+  std::size_t clutter_cells = 0;     // occupied in the input, clutter in the truth (and no other layer)
   std::size_t clutter_removed = 0;
   std::size_t other_cells = 0;       // no layer (pole-like structure, people, noise) or several
   std::size_t other_removed = 0;

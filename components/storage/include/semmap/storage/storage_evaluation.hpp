@@ -15,24 +15,25 @@ namespace semmap::storage {
 
 struct StorageEvaluation {
   std::size_t storage_cells = 0;
-  std::size_t on_structure = 0;     // truth structure occupied (racks, walls)
+  std::size_t on_structure = 0;     // on racks or walls: truth structure or rack goods occupied
   std::size_t on_clutter = 0;       // truth clutter occupied (floor pallets, trucks, ...): allowed, reported
   std::size_t on_flow = 0;          // within flow_halfwidth_m of where a person was
   std::size_t unknown_in_truth = 0; // outside every hall
   std::size_t free_and_quiet = 0;   // free in the truth map, no structure or clutter, off every flow
   double cell_area_m2 = 0.0;
   double min_distance_to_flow_m = 0.0;       // storage cell centre to the nearest cell a person was in; inf without people
-  double min_distance_to_structure_m = 0.0;  // to the nearest truth structure cell's centre; inf without any
+  double min_distance_to_structure_m = 0.0;  // to the nearest rack or wall cell's centre; inf without any
   double free_and_quiet_share() const {
     return storage_cells ? static_cast<double>(free_and_quiet) / static_cast<double>(storage_cells) : 0.0;
   }
 };
 
-// storage: cells >= 65 are storage (storage_mask.yaml). truth_map, structure, clutter: the
-// simulator's map.yaml, structure.yaml (with rack_goods.yaml) and clutter.yaml. people_m: every
-// true position of every walker (people/tracks.csv).
+// storage: cells >= 65 are storage (storage_mask.yaml). truth_map, structure, rack_goods, clutter:
+// the simulator's map.yaml, structure.yaml, rack_goods.yaml and clutter.yaml (each sampled in its
+// own geometry). people_m: every true position of every walker (people/tracks.csv).
 StorageEvaluation evaluate_storage(const OccupancyGrid& storage, const OccupancyGrid& truth_map,
-                                   const OccupancyGrid& structure, const OccupancyGrid& clutter,
+                                   const OccupancyGrid& structure, const OccupancyGrid& rack_goods,
+                                   const OccupancyGrid& clutter,
                                    const std::vector<Eigen::Vector2d>& people_m, double flow_halfwidth_m = 0.5);
 
 }  // namespace semmap::storage
