@@ -1,0 +1,32 @@
+#pragma once
+// What `semmap places` writes (docs/formats.md, "Places"): places.json (per scan its file,
+// category and path in the hierarchy; the tree), dendrogram.png and, with poses, positions.png.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "semmap/places/ndt_histogram.hpp"
+#include "semmap/places/place_hierarchy.hpp"
+
+namespace semmap::places {
+
+// places.json text. scan_files: one name per scan, in the categorisation's order.
+std::string places_json(const PlaceCategories& categories, const std::vector<std::string>& scan_files,
+                        const NdtHistogramOptions& options);
+
+// The tree as an image: internal nodes at the height of their split distance, leaves at the bottom
+// with "C<category> (<size>)". Throws std::runtime_error when the file cannot be written.
+void write_dendrogram_png(const std::string& path, const PlaceCategories& categories, int width_px = 1200);
+
+// Scan positions (x, y in the map frame, m) as dots coloured by category; scans without a position
+// (nullopt) are left out. Throws std::runtime_error when the file cannot be written.
+void write_positions_png(const std::string& path, const PlaceCategories& categories,
+                         const std::vector<std::optional<Eigen::Vector2d>>& positions_m, int size_px = 1200);
+
+// A distinct colour per category (BGR), the same in both images.
+Eigen::Vector3i category_colour_bgr(int category);
+
+}  // namespace semmap::places

@@ -1,0 +1,188 @@
+#include "semmap/places/ndt_histogram.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Eigenvalues>
+
+#include "semmap/registration/ndt_grid.hpp"
+
+namespace semmap::places {
+
+std::optional<OptionError> NdtHistogramOptions::Validate() const {
+  if (auto e = require_positive("cell_m", cell_m)) return e;
+  if (min_points_per_cell < 4) {
+    return OptionError{"min_points_per_cell",
+                       "must be >= 4: a covariance needs more points than dimensions (got " +
+                           std::to_string(min_points_per_cell) + ")"};
+  }
+  if (linear_ratio <= 1.0) return OptionError{"linear_ratio", "must be > 1 (got " + std::to_string(linear_ratio) + ")"};
+  if (planar_ratio <= 1.0) return OptionError{"planar_ratio", "must be > 1 (got " + std::to_string(planar_ratio) + ")"};
+  if (auto e = require_positive("planar_azimuth_bins", planar_azimuth_bins)) return e;
+  if (auto e = require_positive("planar_elevation_rings", planar_elevation_rings)) return e;
+  if (auto e = require_in_range("cap_elevation_deg", cap_elevation_deg, 1e-6, 90.0)) return e;
+  if (auto e = require_positive("spherical_bins", spherical_bins)) return e;
+  for (std::size_t i = 0; i < range_limits_m.size(); ++i) {
+    if (!(range_limits_m[i] > 0.0) || (i > 0 && !(range_limits_m[i] > range_limits_m[i - 1]))) {
+      return OptionError{"range_limits_m", "must be positive and increasing (entry " + std::to_string(i) + " is " +
+                                               std::to_string(range_limits_m[i]) + ")"};
+    }
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+// Normals closer than this to the horizontal count as walls when the dominant direction is sought.
+constexpr double kWallElevationRad = 30.0 * kPi / 180.0;
+constexpr int kAzimuthModeBins = 180;  // 1 degree: the resolution of the dominant direction
+constexpr int kAzimuthModeSmoothing = 3;  // +-3 degrees: normals of one wall scatter by a few degrees
+
+struct ClassifiedCell {
+  enum class Shape { kLinear, kPlanar, kSpherical } shape = Shape::kSpherical;
+  int band = 0;
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // planar only, z >= 0
+  double planarity_log = 0.0;                          // spherical only: log(lambda2 / lambda1)
+};
+
+double azimuth_mod_pi(const Eigen::Vector3d& n) {
+  double a = std::atan2(n.y(), n.x());
+  a = std::fmod(a, kPi);
+  if (a < 0) a += kPi;
+  return a;
+}
+
+double elevation(const Eigen::Vector3d& n) { return std::asin(std::clamp(std::abs(n.z()), 0.0, 1.0)); }
+
+}  // namespace
+
+NdtHistogram ndt_histogram(const PointCloud& scan_sensor, const NdtHistogramOptions& options) {
+  if (auto e = options.Validate()) throw std::invalid_argument("NdtHistogramOptions." + e->field + ": " + e->rule);
+  NdtGridOptions grid_options;
+  grid_options.resolution_m = options.cell_m;
+  grid_options.min_points_per_cell = options.min_points_per_cell;
+  const NdtGrid grid(scan_sensor, grid_options);
+
+  std::vector<ClassifiedCell> cells;
+  cells.reserve(grid.size());
+  const Eigen::Vector3d origin = scan_sensor.sensor_origin;
+  for (const NdtCell& cell : grid.cells()) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cell.sample_covariance);
+    if (solver.info() != Eigen::Success) continue;
+    // Ascending: l1 <= l2 <= l3. Products, not ratios, so zero eigenvalues (noise-free data) are fine.
+    const Eigen::Vector3d l = solver.eigenvalues().cwiseMax(0.0);
+    ClassifiedCell c;
+    const double range_m = (cell.mean - origin).norm();
+    c.band = static_cast<int>(std::upper_bound(options.range_limits_m.begin(), options.range_limits_m.end(), range_m) -
+                              options.range_limits_m.begin());
+    if (l(2) > options.linear_ratio * l(1)) {
+      c.shape = ClassifiedCell::Shape::kLinear;
+    } else if (l(1) > options.planar_ratio * l(0)) {
+      c.shape = ClassifiedCell::Shape::kPlanar;
+      c.normal = solver.eigenvectors().col(0).normalized();
+      if (c.normal.z() < 0) c.normal = -c.normal;
+    } else {
+      c.shape = ClassifiedCell::Shape::kSpherical;
+      c.planarity_log = (l(0) > 0.0 && l(1) > 0.0) ? std::log(l(1) / l(0)) : 0.0;
+    }
+    cells.push_back(c);
+  }
+
+  NdtHistogram out;
+  out.bins = Eigen::VectorXd::Zero(options.size());
+  out.cells = static_cast<int>(cells.size());
+  if (cells.empty()) return out;
+
+  // The dominant wall direction: mode of the wall normals' azimuth modulo 180 degrees.
+  std::array<double, kAzimuthModeBins> azimuth_counts{};
+  std::vector<double> wall_azimuths;
+  for (const ClassifiedCell& c : cells) {
+    if (c.shape != ClassifiedCell::Shape::kPlanar || elevation(c.normal) >= kWallElevationRad) continue;
+    wall_azimuths.push_back(azimuth_mod_pi(c.normal));
+    const int b = std::min(kAzimuthModeBins - 1, static_cast<int>(wall_azimuths.back() / kPi * kAzimuthModeBins));
+    azimuth_counts[static_cast<std::size_t>(b)] += 1.0;
+  }
+  int best_bin = 0;
+  double best = -1.0;
+  for (int b = 0; b < kAzimuthModeBins; ++b) {
+    double sum = 0.0;
+    for (int d = -kAzimuthModeSmoothing; d <= kAzimuthModeSmoothing; ++d) {
+      sum += azimuth_counts[static_cast<std::size_t>((b + d + kAzimuthModeBins) % kAzimuthModeBins)];
+    }
+    if (sum > best) {
+      best = sum;
+      best_bin = b;
+    }
+  }
+  // Refined to the mean of the azimuths in the winning window, so the direction does not depend on
+  // how a wall's normals straddle a 1 degree bin edge.
+  const double mode_rad = (best_bin + 0.5) * kPi / kAzimuthModeBins;
+  const double window_rad = (kAzimuthModeSmoothing + 0.5) * kPi / kAzimuthModeBins;
+  double offset_sum = 0.0;
+  int offset_count = 0;
+  for (double a : wall_azimuths) {
+    double offset = std::remainder(a - mode_rad, kPi);  // in [-pi/2, pi/2]
+    if (std::abs(offset) <= window_rad) {
+      offset_sum += offset;
+      ++offset_count;
+    }
+  }
+  double dominant = mode_rad + (offset_count > 0 ? offset_sum / offset_count : 0.0);
+  dominant = std::fmod(dominant, kPi);
+  if (dominant < 0) dominant += kPi;
+  out.dominant_azimuth_rad = dominant;
+
+  const int per_band = options.bins_per_band();
+  const double cap_rad = options.cap_elevation_deg * kPi / 180.0;
+  const double ring_rad = cap_rad / options.planar_elevation_rings;
+  const double sector_rad = kPi / options.planar_azimuth_bins;
+  const double spherical_step = std::log(options.planar_ratio) / options.spherical_bins;
+  for (const ClassifiedCell& c : cells) {
+    int bin = 0;
+    switch (c.shape) {
+      case ClassifiedCell::Shape::kLinear:
+        bin = 0;
+        ++out.linear;
+        break;
+      case ClassifiedCell::Shape::kPlanar: {
+        ++out.planar;
+        const double e = elevation(c.normal);
+        if (e >= cap_rad) {
+          bin = 1 + options.planar_bins() - 1;
+        } else {
+          const int ring = std::min(options.planar_elevation_rings - 1, static_cast<int>(e / ring_rad));
+          // Sector 0 is centred on the dominant direction.
+          double relative = std::fmod(azimuth_mod_pi(c.normal) - out.dominant_azimuth_rad + 0.5 * sector_rad, kPi);
+          if (relative < 0) relative += kPi;
+          const int sector = std::min(options.planar_azimuth_bins - 1, static_cast<int>(relative / sector_rad));
+          bin = 1 + ring * options.planar_azimuth_bins + sector;
+        }
+        break;
+      }
+      case ClassifiedCell::Shape::kSpherical: {
+        ++out.spherical;
+        const int s = std::clamp(static_cast<int>(c.planarity_log / spherical_step), 0, options.spherical_bins - 1);
+        bin = 1 + options.planar_bins() + s;
+        break;
+      }
+    }
+    out.bins(c.band * per_band + bin) += 1.0;
+  }
+  out.bins /= static_cast<double>(cells.size());
+  return out;
+}
+
+double histogram_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  if (a.size() != b.size()) {
+    throw std::invalid_argument("histogram_distance: descriptors of different sizes (" + std::to_string(a.size()) +
+                                " and " + std::to_string(b.size()) + "): made with different options");
+  }
+  return (a - b).norm();
+}
+
+}  // namespace semmap::places

@@ -1,0 +1,54 @@
+#include "semmap/places/places_output.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+namespace semmap::places {
+namespace {
+
+std::string temp_dir() {
+  const auto dir = std::filesystem::temp_directory_path() / ("places_output_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+PlaceCategories three_scans() {
+  return categorise_places({Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(2), Eigen::VectorXd::Ones(2)}, 0.1);
+}
+
+TEST(PlacesOutput, JsonHoldsEachScansCategoryAndPath) {
+  const PlaceCategories c = three_scans();
+  const auto j = nlohmann::json::parse(places_json(c, {"a.pcd", "b.pcd", "c.pcd"}, {}));
+  EXPECT_EQ(j["category_count"], 2);
+  ASSERT_EQ(j["scans"].size(), 3u);
+  EXPECT_EQ(j["scans"][0]["file"], "a.pcd");
+  EXPECT_EQ(j["scans"][0]["category"], j["scans"][1]["category"]);
+  EXPECT_NE(j["scans"][0]["category"], j["scans"][2]["category"]);
+  EXPECT_EQ(j["scans"][2]["path"].size(), 1u);
+  EXPECT_EQ(j["nodes"].size(), 3u);
+  EXPECT_EQ(j["category_sizes"], (nlohmann::json{2, 1}));
+  EXPECT_THROW(places_json(c, {"a.pcd"}, {}), std::invalid_argument);
+}
+
+TEST(PlacesOutput, ImagesAreWrittenAndUnwritablePathsThrow) {
+  const std::string dir = temp_dir();
+  const PlaceCategories c = three_scans();
+  write_dendrogram_png(dir + "/dendrogram.png", c);
+  write_positions_png(dir + "/positions.png", c, {Eigen::Vector2d(0, 0), std::nullopt, Eigen::Vector2d(10, 5)});
+  EXPECT_FALSE(cv::imread(dir + "/dendrogram.png").empty());
+  const cv::Mat positions = cv::imread(dir + "/positions.png");
+  ASSERT_FALSE(positions.empty());
+  EXPECT_GT(positions.cols, positions.rows);  // 10 x 5 m of scans
+  EXPECT_THROW(write_dendrogram_png(dir + "/missing/dendrogram.png", c), std::runtime_error);
+  write_dendrogram_png(dir + "/empty.png", categorise_places({}, 0.1));  // "no scans", not a crash
+  EXPECT_FALSE(cv::imread(dir + "/empty.png").empty());
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace semmap::places
