@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
       semmap::tools::add_declutter(app),
       semmap::tools::add_eval_declutter(app),
       semmap::tools::add_flow(app),
+      semmap::tools::add_places(app),
   };
   try {
     app.parse(argc, argv);

@@ -26,6 +26,7 @@ Tool add_eval_shelves(CLI::App& app);
 Tool add_shelves(CLI::App& app);
 Tool add_storage(CLI::App& app);
 Tool add_eval_storage(CLI::App& app);
+Tool add_places(CLI::App& app);
 Tool add_declutter(CLI::App& app);
 Tool add_eval_declutter(CLI::App& app);
 Tool add_flow(CLI::App& app);

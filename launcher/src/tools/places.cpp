@@ -1,0 +1,260 @@
+// semmap places: unsupervised place categorisation of single scans (docs/methods/places.md): NDT
+// histograms, hierarchical k-means++ cut at the sensitivity delta; writes places.json,
+// dendrogram.png and, with --poses, positions.png (docs/formats.md, "Places"). With --labels (the
+// simulator's robotK/places.csv) it also prints the adjusted Rand index against each label column.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "cloud_input.hpp"
+#include "semmap/core/io_error.hpp"
+#include "semmap/core/tum.hpp"
+#include "semmap/places/ndt_histogram.hpp"
+#include "semmap/places/place_hierarchy.hpp"
+#include "semmap/places/places_output.hpp"
+#include "semmap/places/rand_index.hpp"
+#include "tool.hpp"
+
+namespace semmap::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct PlacesArgs {
+  std::vector<std::string> scans;
+  std::string scans_dir, out_dir, poses_tum, labels_csv;
+  double delta = 0.0;
+  int every = 1;
+  places::NdtHistogramOptions options;
+};
+
+// The scan's sequence number: its file name's stem when that is a number (the simulator's and
+// the recorder's NNNNNN.pcd), else its position in the list.
+std::uint64_t scan_seq(const std::string& file, std::size_t index) {
+  const std::string stem = fs::path(file).stem().string();
+  if (!stem.empty() && std::all_of(stem.begin(), stem.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return std::stoull(stem);
+  }
+  return index;
+}
+
+// seq -> column -> label, from a CSV with a header naming a "seq" column (robotK/places.csv).
+std::map<std::uint64_t, std::map<std::string, std::string>> read_labels(const std::string& path,
+                                                                         std::vector<std::string>& columns) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot open the labels file");
+  std::string line;
+  if (!std::getline(in, line)) throw ParseError(path, 1, "empty: expected a header such as seq,stamp_ns,region,aisle");
+  const auto split = [](const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) out.push_back(cell);
+    return out;
+  };
+  const std::vector<std::string> header = split(line);
+  const auto seq_it = std::find(header.begin(), header.end(), "seq");
+  if (seq_it == header.end()) throw ParseError(path, 1, "the header has no \"seq\" column");
+  const std::size_t seq_col = static_cast<std::size_t>(seq_it - header.begin());
+  for (const std::string& h : header) {
+    if (h != "seq" && h != "stamp_ns") columns.push_back(h);
+  }
+  std::map<std::uint64_t, std::map<std::string, std::string>> out;
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    const std::vector<std::string> cells = split(line);
+    if (cells.size() != header.size()) {
+      throw ParseError(path, line_no, std::to_string(cells.size()) + " fields, the header has " + std::to_string(header.size()));
+    }
+    std::uint64_t seq = 0;
+    try {
+      seq = std::stoull(cells[seq_col]);
+    } catch (const std::exception&) {
+      throw ParseError(path, line_no, "seq \"" + cells[seq_col] + "\" is not a number");
+    }
+    for (std::size_t i = 0; i < header.size(); ++i) out[seq][header[i]] = cells[i];
+  }
+  return out;
+}
+
+void evaluate(const places::PlaceCategories& at_delta, const std::vector<Eigen::VectorXd>& descriptors,
+              const std::vector<std::string>& files, const std::string& labels_csv) {
+  std::vector<std::string> columns;
+  const auto labels = read_labels(labels_csv, columns);
+  std::vector<std::size_t> labelled;  // scans with a label row
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (labels.count(scan_seq(files[i], i))) labelled.push_back(i);
+  }
+  std::printf("labels %s: %zu of %zu scans labelled\n", labels_csv.c_str(), labelled.size(), files.size());
+  if (labelled.empty()) return;
+  std::vector<Eigen::VectorXd> d;
+  for (std::size_t i : labelled) d.push_back(descriptors[i]);
+  const places::PlaceCategories tree = places::categorise_places(d, 1e-9);  // the whole tree, cut below
+  const auto restrict = [&](const places::PlaceCategories& c) {
+    std::vector<int> out;
+    for (std::size_t i : labelled) out.push_back(c.category_of_scan[i]);
+    return out;
+  };
+  for (const std::string& column : columns) {
+    std::vector<std::string> names;
+    for (std::size_t i : labelled) names.push_back(labels.at(scan_seq(files[i], i)).at(column));
+    const std::vector<int> truth = places::label_ids(names);
+    const int k = static_cast<int>(std::set<int>(truth.begin(), truth.end()).size());
+    std::printf("%s: %d labels;", column.c_str(), k);
+    std::printf(" ARI at delta %.4g (%d categories): %.3f;", at_delta.delta, at_delta.category_count(),
+                places::adjusted_rand_index(restrict(at_delta), truth));
+    const double delta_k = places::delta_for_category_count(tree, k);
+    if (delta_k > 0) {
+      std::printf(" at delta %.4g (%d categories): %.3f\n", delta_k, k,
+                  places::adjusted_rand_index(places::cut_places(tree, delta_k).category_of_scan, truth));
+    } else {
+      std::printf(" no delta gives %d categories\n", k);
+    }
+  }
+  std::printf("delta    categories");
+  for (const std::string& column : columns) std::printf("  ARI(%s)", column.c_str());
+  std::printf("\n");
+  for (int k = 1; k <= 8; ++k) {
+    const double delta_k = places::delta_for_category_count(tree, k);
+    if (delta_k <= 0) continue;
+    const places::PlaceCategories cut = places::cut_places(tree, delta_k);
+    std::printf("%-8.4g %10d", delta_k, cut.category_count());
+    for (const std::string& column : columns) {
+      std::vector<std::string> names;
+      for (std::size_t i : labelled) names.push_back(labels.at(scan_seq(files[i], i)).at(column));
+      std::printf("  %*.3f", static_cast<int>(column.size()) + 5, places::adjusted_rand_index(cut.category_of_scan, places::label_ids(names)));
+    }
+    std::printf("\n");
+  }
+}
+
+int run_places(PlacesArgs args) {
+  if (!(args.delta > 0.0)) {
+    std::cerr << "semmap places: --delta: must be > 0 (got " << args.delta << "); smaller gives more categories\n";
+    return 2;
+  }
+  if (args.every < 1) {
+    std::cerr << "semmap places: --every: must be >= 1 (got " << args.every << ")\n";
+    return 2;
+  }
+  if (auto e = args.options.Validate()) {
+    std::cerr << "semmap places: " << (e->field == "cell_m" ? "--cell" : e->field) << ": " << e->rule << "\n";
+    return 2;
+  }
+  std::vector<std::string> files = args.scans;
+  if (!args.scans_dir.empty()) {
+    if (!fs::is_directory(args.scans_dir)) {
+      std::cerr << "semmap places: --scans: " << args.scans_dir << " is not a folder\n";
+      return 2;
+    }
+    std::vector<std::string> found;
+    for (const auto& entry : fs::directory_iterator(args.scans_dir)) {
+      const std::string ext = entry.path().extension().string();
+      if (entry.is_regular_file() && (ext == ".pcd" || ext == ".ply")) found.push_back(entry.path().string());
+    }
+    std::sort(found.begin(), found.end());
+    files.insert(files.end(), found.begin(), found.end());
+  }
+  if (files.empty()) {
+    std::cerr << "semmap places: no scans: give SCAN files or --scans DIR with .pcd/.ply files\n";
+    return 2;
+  }
+  std::vector<std::string> kept;
+  for (std::size_t i = 0; i < files.size(); i += static_cast<std::size_t>(args.every)) kept.push_back(files[i]);
+  files = std::move(kept);
+
+  std::vector<Eigen::VectorXd> descriptors;
+  descriptors.reserve(files.size());
+  double descriptor_s = 0.0;
+  std::size_t without_cells = 0;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    PointCloud scan;
+    if (!read_cloud(files[i], scan)) {
+      std::cerr << "semmap places: " << files[i] << ": not a .pcd or .ply file\n";
+      return 2;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const places::NdtHistogram h = places::ndt_histogram(scan, args.options);
+    descriptor_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (h.cells == 0) {
+      ++without_cells;
+      std::cerr << "semmap places: note: " << files[i] << ": " << scan.size()
+                << " points give no NDT cell (empty or too sparse): its descriptor is all zeros\n";
+    }
+    descriptors.push_back(h.bins);
+    if (files.size() >= 50 && (i + 1) % (files.size() / 10) == 0) {
+      std::cerr << "semmap places: descriptors " << (100 * (i + 1)) / files.size() << "% (" << i + 1 << " of "
+                << files.size() << ")\n";
+    }
+  }
+  const auto cluster_start = std::chrono::steady_clock::now();
+  const places::PlaceCategories categories = places::categorise_places(descriptors, args.delta);
+  const double cluster_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - cluster_start).count();
+
+  fs::create_directories(args.out_dir);
+  std::vector<std::string> names;
+  for (const std::string& f : files) names.push_back(fs::path(f).filename().string());
+  {
+    std::ofstream out(args.out_dir + "/places.json");
+    out << places::places_json(categories, names, args.options) << "\n";
+    if (!out) throw std::runtime_error(args.out_dir + "/places.json: cannot write");
+  }
+  places::write_dendrogram_png(args.out_dir + "/dendrogram.png", categories);
+  std::string wrote = "places.json, dendrogram.png";
+  if (!args.poses_tum.empty()) {
+    const Trajectory poses = read_tum(args.poses_tum);
+    std::vector<std::optional<Eigen::Vector2d>> positions(files.size());
+    std::size_t placed = 0;
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      const std::uint64_t seq = scan_seq(files[i], i);
+      if (seq < poses.size()) {
+        positions[i] = poses[seq].T_frame_body.translation().head<2>();
+        ++placed;
+      }
+    }
+    if (placed < files.size()) {
+      std::cerr << "semmap places: note: " << files.size() - placed << " scans have no pose in " << args.poses_tum
+                << " (scan NNNNNN takes the pose on line NNNNNN)\n";
+    }
+    places::write_positions_png(args.out_dir + "/positions.png", categories, positions);
+    wrote += ", positions.png";
+  }
+  std::printf("%zu scans, %d categories at delta %.4g (sizes", files.size(), categories.category_count(), args.delta);
+  for (int leaf : categories.leaf_of_category) std::printf(" %zu", categories.nodes[static_cast<std::size_t>(leaf)].scans.size());
+  std::printf(")\n");
+  std::printf("descriptors %.2f ms per scan, clustering %.1f ms", 1e3 * descriptor_s / static_cast<double>(files.size()),
+              1e3 * cluster_s);
+  if (without_cells > 0) std::printf("; %zu scans without NDT cells", without_cells);
+  std::printf("\n");
+  if (!args.labels_csv.empty()) evaluate(categories, descriptors, files, args.labels_csv);
+  std::printf("wrote %s/%s\n", args.out_dir.c_str(), wrote.c_str());
+  return 0;
+}
+
+}  // namespace
+
+Tool add_places(CLI::App& app) {
+  auto* command = app.add_subcommand("places", "group single scans into place categories (NDT histograms, hierarchical k-means++)");
+  auto args = std::make_shared<PlacesArgs>();
+  command->add_option("SCAN", args->scans, "scan files (.pcd/.ply), each in its sensor frame");
+  command->add_option("--scans", args->scans_dir, "folder of scans (all .pcd/.ply in it, sorted by name)");
+  command->add_option("--delta", args->delta, "sensitivity: a split is kept while its children's centres are farther apart; smaller gives more categories")
+      ->required();
+  command->add_option("--out", args->out_dir, "output folder")->required();
+  command->add_option("--poses", args->poses_tum, "TUM trajectory: scan NNNNNN at line NNNNNN's pose, for positions.png");
+  command->add_option("--labels", args->labels_csv, "ground-truth labels CSV with a seq column (the simulator's robotK/places.csv): prints adjusted Rand indices");
+  command->add_option("--every", args->every, "use every N-th scan")->capture_default_str();
+  command->add_option("--cell", args->options.cell_m, "NDT cell edge, m")->capture_default_str();
+  return {command, [=] { return run_places(*args); }};
+}
+
+}  // namespace semmap::tools
