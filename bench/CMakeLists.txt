@@ -81,3 +81,8 @@ add_executable(flow_bench flow_bench.cpp)
 target_link_libraries(flow_bench PRIVATE semmap::flow CLI11::CLI11)
 target_compile_definitions(flow_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 semmap_target_defaults(flow_bench)
+
+# Place categorisation: NDT-histogram descriptors per scan and hierarchical k-means++ over 5,000.
+add_executable(places_bench places_bench.cpp)
+target_link_libraries(places_bench PRIVATE semmap::places)
+semmap_target_defaults(places_bench)
