@@ -79,7 +79,7 @@ void write_or_throw(const std::string& path, const cv::Mat& image) {
 void write_dendrogram_png(const std::string& path, const PlaceCategories& categories, int width_px) {
   const int leaves = std::max(1, categories.category_count());
   const int slot_px = std::max(1, std::min(90, (width_px - 40) / leaves));
-  const int width = std::max(200, slot_px * leaves + 40);
+  const int width = std::max(440, slot_px * leaves + 40);  // room for the caption
   const int height = 600, top = 30, bottom = height - 80;
   cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   if (categories.nodes.empty()) {
@@ -121,10 +121,10 @@ void write_dendrogram_png(const std::string& path, const PlaceCategories& catego
     const int radius = std::max(2, std::min(10, slot_px / 3));
     cv::circle(image, {x[leaf], bottom}, radius, colour(c), cv::FILLED, cv::LINE_AA);
     if (slot_px >= 18) {
-      cv::putText(image, "C" + std::to_string(c), {x[leaf] - slot_px / 2 + 2, bottom + 28}, cv::FONT_HERSHEY_SIMPLEX, font,
+      cv::putText(image, "C" + std::to_string(c), {x[leaf] - std::min(slot_px, 60) / 2 + 2, bottom + 28}, cv::FONT_HERSHEY_SIMPLEX, font,
                   ink, 1, cv::LINE_AA);
       cv::putText(image, "(" + std::to_string(categories.nodes[leaf].scans.size()) + ")",
-                  {x[leaf] - slot_px / 2 + 2, bottom + 48}, cv::FONT_HERSHEY_SIMPLEX, font, ink, 1, cv::LINE_AA);
+                  {x[leaf] - std::min(slot_px, 60) / 2 + 2, bottom + 48}, cv::FONT_HERSHEY_SIMPLEX, font, ink, 1, cv::LINE_AA);
     }
   }
   char caption[160];
