@@ -15,9 +15,9 @@ if(TARGET system_tests)
   add_dependencies(system_tests semmap-launch semmap)
 endif()
 
-# semmap places: offline only, so a test binary of its own that needs no node.
-semmap_add_test(places_tool_tests SOURCES places_tool_test.cpp
-  LIBS semmap_test_harness semmap::core nlohmann_json::nlohmann_json LABELS system TIMEOUT 60)
+# semmap places: the tool, and the component under the launcher.
+semmap_add_test(places_tool_tests SOURCES places_tool_test.cpp places_system_test.cpp
+  LIBS semmap_test_harness semmap::core nlohmann_json::nlohmann_json LABELS system TIMEOUT 120)
 if(TARGET places_tool_tests)
-  add_dependencies(places_tool_tests semmap)
+  add_dependencies(places_tool_tests semmap semmap-launch)
 endif()

@@ -9,6 +9,7 @@
 #include "declutter_node.hpp"
 #include "flow_node.hpp"
 #include "storage_node.hpp"
+#include "places_node.hpp"
 #include "sim_node.hpp"
 
 namespace semmap::launcher {
@@ -25,6 +26,7 @@ runtime::ComponentRegistry builtin_components() {
   declutter::register_declutter_component(registry);
   flow::register_flow_component(registry);
   storage::register_storage_component(registry);
+  places::register_places_component(registry);
   return registry;
 }
 
