@@ -135,16 +135,30 @@ void write_dendrogram_png(const std::string& path, const PlaceCategories& catego
 }
 
 void write_positions_png(const std::string& path, const PlaceCategories& categories,
-                         const std::vector<std::optional<Eigen::Vector2d>>& positions_m, int size_px) {
+                         const std::vector<std::optional<Eigen::Vector2d>>& positions_m, int size_px,
+                         const OccupancyGrid* map) {
   if (positions_m.size() != categories.category_of_scan.size()) {
     throw std::invalid_argument("write_positions_png: " + std::to_string(positions_m.size()) + " positions for " +
                                 std::to_string(categories.category_of_scan.size()) + " scans");
   }
+  const bool with_map = map != nullptr && map->width > 0 && map->height > 0;
+  // Positions in the drawing frame: the map's grid frame (its origin and yaw removed) with a map.
+  const double c = with_map ? std::cos(map->origin_yaw_rad) : 1.0, s = with_map ? std::sin(map->origin_yaw_rad) : 0.0;
+  const auto to_frame = [&](const Eigen::Vector2d& p) {
+    if (!with_map) return p;
+    const Eigen::Vector2d d(p.x() - map->origin_x_m, p.y() - map->origin_y_m);
+    return Eigen::Vector2d(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+  };
   Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
-  for (const auto& p : positions_m) {
-    if (!p) continue;
-    lo = lo.cwiseMin(*p);
-    hi = hi.cwiseMax(*p);
+  if (with_map) {
+    lo = Eigen::Vector2d::Zero();
+    hi = Eigen::Vector2d(map->width * map->resolution_m, map->height * map->resolution_m);
+  } else {
+    for (const auto& p : positions_m) {
+      if (!p) continue;
+      lo = lo.cwiseMin(*p);
+      hi = hi.cwiseMax(*p);
+    }
   }
   const int margin = 20;
   cv::Mat image;
@@ -158,9 +172,22 @@ void write_positions_png(const std::string& path, const PlaceCategories& categor
   const double scale = (size_px - 2 * margin) / std::max(extent.x(), extent.y());
   const int w = static_cast<int>(extent.x() * scale) + 2 * margin, h = static_cast<int>(extent.y() * scale) + 2 * margin;
   image = cv::Mat(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  if (with_map) {
+    cv::Mat grid(map->height, map->width, CV_8UC3);
+    for (int y = 0; y < map->height; ++y) {
+      for (int x = 0; x < map->width; ++x) {
+        const std::int8_t v = map->at(x, y);
+        const unsigned char g = v == OccupancyGrid::kUnknown ? 215 : v >= 50 ? 90 : 250;
+        grid.at<cv::Vec3b>(map->height - 1 - y, x) = cv::Vec3b(g, g, g);  // row 0 of the image: the highest y
+      }
+    }
+    cv::Mat scaled;
+    cv::resize(grid, scaled, cv::Size(w - 2 * margin, h - 2 * margin), 0, 0, cv::INTER_AREA);
+    scaled.copyTo(image(cv::Rect(margin, margin, scaled.cols, scaled.rows)));
+  }
   for (std::size_t i = 0; i < positions_m.size(); ++i) {
     if (!positions_m[i]) continue;
-    const Eigen::Vector2d q = (*positions_m[i] - lo) * scale;
+    const Eigen::Vector2d q = (to_frame(*positions_m[i]) - lo) * scale;
     const cv::Point px(margin + static_cast<int>(q.x()), h - margin - static_cast<int>(q.y()));
     cv::circle(image, px, 4, colour(categories.category_of_scan[i]), cv::FILLED, cv::LINE_AA);
   }

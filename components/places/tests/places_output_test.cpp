@@ -45,6 +45,17 @@ TEST(PlacesOutput, ImagesAreWrittenAndUnwritablePathsThrow) {
   ASSERT_FALSE(positions.empty());
   EXPECT_GT(positions.cols, positions.rows);  // 10 x 5 m of scans
   EXPECT_THROW(write_dendrogram_png(dir + "/missing/dendrogram.png", c), std::runtime_error);
+  // Over a 20 x 10 m map at 0.1 m, the image covers the map, whatever the scans' extent.
+  OccupancyGrid map;
+  map.width = 200;
+  map.height = 100;
+  map.resolution_m = 0.1;
+  map.cells.assign(200 * 100, OccupancyGrid::kFree);
+  write_positions_png(dir + "/over_map.png", c, {Eigen::Vector2d(1, 1), std::nullopt, Eigen::Vector2d(2, 1)}, 420, &map);
+  const cv::Mat over_map = cv::imread(dir + "/over_map.png");
+  ASSERT_FALSE(over_map.empty());
+  EXPECT_EQ(over_map.cols, 420);
+  EXPECT_EQ(over_map.rows, 20 + 20 + 190);  // margins + 10 m at 19 px/m
   write_dendrogram_png(dir + "/empty.png", categorise_places({}, 0.1));  // "no scans", not a crash
   EXPECT_FALSE(cv::imread(dir + "/empty.png").empty());
   std::filesystem::remove_all(dir);

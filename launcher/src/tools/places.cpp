@@ -15,6 +15,7 @@
 
 #include "cloud_input.hpp"
 #include "semmap/core/io_error.hpp"
+#include "semmap/core/map_server.hpp"
 #include "semmap/core/tum.hpp"
 #include "semmap/places/ndt_histogram.hpp"
 #include "semmap/places/place_hierarchy.hpp"
@@ -29,7 +30,7 @@ namespace fs = std::filesystem;
 
 struct PlacesArgs {
   std::vector<std::string> scans;
-  std::string scans_dir, out_dir, poses_tum, labels_csv;
+  std::string scans_dir, out_dir, poses_tum, labels_csv, map_yaml;
   double delta = 0.0;
   int every = 1;
   places::NdtHistogramOptions options;
@@ -151,6 +152,10 @@ int run_places(PlacesArgs args) {
     return 2;
   }
   std::vector<std::string> files = args.scans;
+  if (!args.map_yaml.empty() && args.poses_tum.empty()) {
+    std::cerr << "semmap places: --map: draws under positions.png, which needs --poses\n";
+    return 2;
+  }
   if (!args.scans_dir.empty()) {
     if (!fs::is_directory(args.scans_dir)) {
       std::cerr << "semmap places: --scans: " << args.scans_dir << " is not a folder\n";
@@ -225,7 +230,9 @@ int run_places(PlacesArgs args) {
       std::cerr << "semmap places: note: " << files.size() - placed << " scans have no pose in " << args.poses_tum
                 << " (scan NNNNNN takes the pose on line NNNNNN)\n";
     }
-    places::write_positions_png(args.out_dir + "/positions.png", categories, positions);
+    std::optional<OccupancyGrid> map;
+    if (!args.map_yaml.empty()) map = read_map_server_yaml(args.map_yaml);
+    places::write_positions_png(args.out_dir + "/positions.png", categories, positions, 1200, map ? &*map : nullptr);
     wrote += ", positions.png";
   }
   std::printf("%zu scans, %d categories at delta %.4g (sizes", files.size(), categories.category_count(), args.delta);
@@ -251,6 +258,7 @@ Tool add_places(CLI::App& app) {
       ->required();
   command->add_option("--out", args->out_dir, "output folder")->required();
   command->add_option("--poses", args->poses_tum, "TUM trajectory: scan NNNNNN at line NNNNNN's pose, for positions.png");
+  command->add_option("--map", args->map_yaml, "map (map_server YAML) drawn under positions.png, e.g. the simulator's ground_truth/map.yaml");
   command->add_option("--labels", args->labels_csv, "ground-truth labels CSV with a seq column (the simulator's robotK/places.csv): prints adjusted Rand indices");
   command->add_option("--every", args->every, "use every N-th scan")->capture_default_str();
   command->add_option("--cell", args->options.cell_m, "NDT cell edge, m")->capture_default_str();

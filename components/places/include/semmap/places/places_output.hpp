@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "semmap/core/occupancy_grid.hpp"
 #include "semmap/places/ndt_histogram.hpp"
 #include "semmap/places/place_hierarchy.hpp"
 
@@ -21,10 +22,12 @@ std::string places_json(const PlaceCategories& categories, const std::vector<std
 // with "C<category> (<size>)". Throws std::runtime_error when the file cannot be written.
 void write_dendrogram_png(const std::string& path, const PlaceCategories& categories, int width_px = 1200);
 
-// Scan positions (x, y in the map frame, m) as dots coloured by category; scans without a position
+// Scan positions (x, y in the map frame, m) as dots coloured by category, over `map` when given
+// (the image then covers the map; occupied dark, free white, unknown grey); scans without a position
 // (nullopt) are left out. Throws std::runtime_error when the file cannot be written.
 void write_positions_png(const std::string& path, const PlaceCategories& categories,
-                         const std::vector<std::optional<Eigen::Vector2d>>& positions_m, int size_px = 1200);
+                         const std::vector<std::optional<Eigen::Vector2d>>& positions_m, int size_px = 1200,
+                         const OccupancyGrid* map = nullptr);
 
 // A distinct colour per category (BGR), the same in both images.
 Eigen::Vector3i category_colour_bgr(int category);
