@@ -91,6 +91,10 @@ TEST(PlacesTool, BadInputGetsClearMessages) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("1 categories"), std::string::npos) << run.out;
 
+  run = run_semmap({"places", dir + "/a.pcd", "--delta", "0.1", "--out", dir + "/out", "--map", dir + "/map.yaml"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--map: draws under positions.png, which needs --poses"), std::string::npos) << run.err;
+
   write_file(dir + "/labels.csv", "stamp_ns,aisle\n1,in\n");
   run = run_semmap({"places", dir + "/a.pcd", "--delta", "0.1", "--out", dir + "/out", "--labels", dir + "/labels.csv"}, dir);
   EXPECT_EQ(run.exit_code, 2);
