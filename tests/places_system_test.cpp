@@ -1,5 +1,5 @@
-// The places component under the launcher: the simulator's scans in, categories out (published on
-// semmap/places, and places.json written on stop).
+// The places component under the launcher: the simulator's scans in, categories out: published on
+// semmap/places (the recorder writes what arrives) and places.json written on stop.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -34,7 +34,11 @@ TEST(PlacesSystem, CategorisesTheSimulatorsScansUnderTheLauncher) {
              "          delta: 0.05\n"
              "          scan_every: 2\n"
              "          period_s: 0.5\n"
-             "          out_dir: " + dir + "/out\n");
+             "          out_dir: " + dir + "/out\n"
+             "      - type: recorder\n"
+             "        params:\n"
+             "          out_dir: " + dir + "/recorded\n"
+             "          topics: [{topic: semmap/places}]\n");
   LaunchedProcess launcher({launcher_path(), dir + "/launch.yaml"}, unique_domain_id(), dir + "/launch.log");
   ASSERT_EQ(launcher.wait(90s), 0) << launcher.log();
   ASSERT_TRUE(std::filesystem::exists(dir + "/out/places.json")) << launcher.log();
@@ -44,6 +48,16 @@ TEST(PlacesSystem, CategorisesTheSimulatorsScansUnderTheLauncher) {
   EXPECT_LE(places["scans"].size(), 16u);
   EXPECT_GE(places["category_count"].get<int>(), 1);
   EXPECT_NE(launcher.log().find("categories"), std::string::npos) << launcher.log();
+  // The last published sample is the categorisation places.json holds.
+  const std::string recorded_path = dir + "/recorded/robot1/places.json";
+  ASSERT_TRUE(std::filesystem::exists(recorded_path)) << launcher.log();
+  const auto recorded = nlohmann::json::parse(read_file(recorded_path));
+  EXPECT_EQ(recorded["category_count"], places["category_count"]);
+  ASSERT_EQ(recorded["scans"].size(), places["scans"].size());
+  for (std::size_t i = 0; i < places["scans"].size(); ++i) {
+    EXPECT_EQ(recorded["scans"][i]["category"], places["scans"][i]["category"]) << i;
+  }
+  EXPECT_FALSE(csv_rows(dir + "/recorded/robot1/places.csv").empty());
   std::filesystem::remove_all(dir);
 }
 

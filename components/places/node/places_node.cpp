@@ -53,7 +53,7 @@ class PlacesNode : public runtime::Component {
   void start(runtime::ComponentContext& context) override {
     context_ = &context;
     auto failed = [this](const std::string& why) { report_failure(why); };
-    writer_ = std::make_unique<runtime::Writer<msg::PlaceCategoriesPubSubType>>(context.participant, kPlacesTopic);
+    writer_ = std::make_unique<runtime::Writer<msg::PlaceCategoriesPubSubType>>(context.participant, runtime::topics::kPlaces);
     scans_reader_ = std::make_unique<runtime::Reader<msg::PointCloudPubSubType>>(
         context.participant, runtime::topics::kScans,
         [this](const msg::PointCloud& m) {

@@ -1,7 +1,7 @@
 // The recorder component: writes what arrives on the named topics to disk, per robot:
 // point clouds as PCD + index.csv, trajectories and keyframe poses as TUM, status as CSV, the
 // occupancy and the decluttered grid as map_server YAML + PGM (the latest), pick-slots as pick-slot
-// JSON, the flow map as CLiFF-map CSV, storage regions as JSON (each the latest), and for each of
+// JSON, the flow map as CLiFF-map CSV, storage regions and place categories as JSON (each the latest), and for each of
 // these one CSV line per version.
 #include "recorder_node.hpp"
 
@@ -14,6 +14,7 @@
 #include <semmap/msg/PickSlotsPubSubTypes.h>
 #include <semmap/msg/PointCloudPubSubTypes.h>
 #include <semmap/msg/StatusPubSubTypes.h>
+#include <semmap/msg/PlaceCategoriesPubSubTypes.h>
 #include <semmap/msg/StorageRegionsPubSubTypes.h>
 #include <semmap/msg/TrajectoryPubSubTypes.h>
 
@@ -67,6 +68,21 @@ std::string storage_regions_json(const msg::StorageRegions& m) {
                               {"area_m2", region.area_m2()},
                               {"centroid", {region.centroid().x(), region.centroid().y()}},
                               {"polygon", polygon}});
+  }
+  return out.dump(1) + "\n";
+}
+
+// The categories of a PlaceCategories sample, in places.json's names (docs/formats.md); scans by seq.
+std::string place_categories_json(const msg::PlaceCategories& m) {
+  nlohmann::ordered_json out;
+  out["version"] = m.version();
+  out["delta"] = m.delta();
+  out["category_count"] = m.category_count();
+  out["category_sizes"] = m.category_sizes();
+  out["scans"] = nlohmann::ordered_json::array();
+  for (const msg::PlaceScan& scan : m.scans()) {
+    std::vector<int> path(scan.path().begin(), scan.path().end());
+    out["scans"].push_back({{"seq", scan.seq()}, {"stamp_ns", scan.stamp_ns()}, {"category", scan.category()}, {"path", path}});
   }
   return out.dump(1) + "\n";
 }
@@ -253,6 +269,21 @@ class RecorderNode : public runtime::Component {
               },
               filter, on_error));
           break;
+        case runtime::MessageKind::kPlaceCategories:
+          places_readers_.push_back(std::make_unique<runtime::Reader<msg::PlaceCategoriesPubSubType>>(
+              context.participant, known.spec,
+              [this, name](const msg::PlaceCategories& m) {
+                {
+                  std::lock_guard<std::mutex> lock(mutex_);
+                  write_text_file(robot_dir(m.robot_id()) + "/" + name + ".json", place_categories_json(m));  // the latest
+                }
+                text_log(m.robot_id(), name + ".csv", "stamp_ns,version,scans,categories")
+                    .append(std::to_string(m.header().stamp_ns()) + "," + std::to_string(m.version()) + "," +
+                            std::to_string(m.scans().size()) + "," + std::to_string(m.category_count()));
+                counters_.samples_in++;
+              },
+              filter, on_error));
+          break;
         case runtime::MessageKind::kStatus:
           status_readers_.push_back(std::make_unique<runtime::Reader<msg::StatusPubSubType>>(
               context.participant, known.spec,
@@ -288,6 +319,7 @@ class RecorderNode : public runtime::Component {
     decluttered_readers_.clear();
     flow_readers_.clear();
     storage_readers_.clear();
+    places_readers_.clear();
     std::lock_guard<std::mutex> lock(mutex_);
     for (auto& [key, log] : cloud_logs_) log->flush();
     if (status_csv_.is_open()) status_csv_.flush();
@@ -348,6 +380,7 @@ class RecorderNode : public runtime::Component {
   std::vector<std::unique_ptr<runtime::Reader<msg::DeclutteredGridPubSubType>>> decluttered_readers_;
   std::vector<std::unique_ptr<runtime::Reader<msg::FlowMapPubSubType>>> flow_readers_;
   std::vector<std::unique_ptr<runtime::Reader<msg::StorageRegionsPubSubType>>> storage_readers_;
+  std::vector<std::unique_ptr<runtime::Reader<msg::PlaceCategoriesPubSubType>>> places_readers_;
 };
 
 }  // namespace

@@ -42,6 +42,8 @@ inline const TopicSpec kFlow{"semmap/flow", "map"};
 // Suggested temporary pallet storage of the storage component (semmap::msg::StorageRegions),
 // map-like.
 inline const TopicSpec kStorage{"semmap/storage", "map"};
+// Unsupervised place categories of the places component (semmap::msg::PlaceCategories), map-like.
+inline const TopicSpec kPlaces{"semmap/places", "map"};
 // Component heartbeats (semmap::msg::Status), keyed by robot and component.
 inline const TopicSpec kStatus{"semmap/status", "map"};
 }  // namespace topics
@@ -58,7 +60,8 @@ enum class MessageKind {
   kPickSlots,
   kDeclutteredGrid,
   kFlowMap,
-  kStorageRegions
+  kStorageRegions,
+  kPlaceCategories
 };
 
 struct KnownTopic {
@@ -81,7 +84,8 @@ inline std::vector<KnownTopic> known_topics() {
           {topics::kPickSlots, MessageKind::kPickSlots},
           {topics::kDecluttered, MessageKind::kDeclutteredGrid},
           {topics::kFlow, MessageKind::kFlowMap},
-          {topics::kStorage, MessageKind::kStorageRegions}};
+          {topics::kStorage, MessageKind::kStorageRegions},
+          {topics::kPlaces, MessageKind::kPlaceCategories}};
 }
 
 inline std::optional<KnownTopic> find_known_topic(const std::string& name) {
