@@ -6,10 +6,11 @@
 # + .geojson, overlay.png), the declutter component removes clutter from the 2D map by ROSE
 # (output/demo/declutter/), the flow component turns the people detections into a CLiFF-map
 # (output/demo/flow/: cliff.csv, flow.png), the storage component suggests temporary pallet
-# storage from those and the pick-slots (output/demo/storage/), and a recorder writes what is
+# storage from those and the pick-slots (output/demo/storage/), the places component groups the
+# scans into place categories (output/demo/places/: places.json, dendrogram.png), and a recorder writes what is
 # published to output/demo/: lidar scans, wheel odometry, people detections, the ground-truth
 # trajectory, the lidar odometry, the optimised poses, the map cloud, the occupancy grid, the
-# pick-slots, the decluttered grid, the flow map and the storage regions.
+# pick-slots, the decluttered grid, the flow map, the storage regions and the place categories.
 # Everything stays on this machine (shared memory and UDP on 127.0.0.1).
 dds:
   domain_id: 0            # $SEMMAP_DOMAIN_ID overrides
@@ -65,6 +66,14 @@ robots:
         params:
           period_s: 2
           out_dir: ../output/demo/storage
+      - name: places
+        type: places
+        params:
+          delta: 0.1
+          cell_m: 2.0              # 2 m cells tell in-aisle from out-of-aisle better on coop_like (docs/methods/places.md)
+          scan_every: 5
+          period_s: 2
+          out_dir: ../output/demo/places
       - name: recorder
         type: recorder
         params:
@@ -82,3 +91,4 @@ robots:
             - {topic: semmap/decluttered}
             - {topic: semmap/flow}
             - {topic: semmap/storage}
+            - {topic: semmap/places}
