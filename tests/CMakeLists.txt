@@ -21,3 +21,10 @@ semmap_add_test(places_tool_tests SOURCES places_tool_test.cpp places_system_tes
 if(TARGET places_tool_tests)
   add_dependencies(places_tool_tests semmap semmap-launch)
 endif()
+
+# Several hosts on this machine (network namespaces; needs root, skipped otherwise).
+semmap_add_test(multihost_tests SOURCES multihost_test.cpp
+  LIBS semmap_test_harness semmap::core LABELS system TIMEOUT 180 COST 20)
+if(TARGET multihost_tests)
+  add_dependencies(multihost_tests semmap-launch)
+endif()
