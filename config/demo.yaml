@@ -92,3 +92,9 @@ robots:
             - {topic: semmap/flow}
             - {topic: semmap/storage}
             - {topic: semmap/places}
+      - name: report                          # last: it stops after the others published their final layers
+        type: report
+        params:
+          out_dir: ../output/demo/report          # every layer's image and summary.json in one folder
+          truth_world: worlds/coop_like.yaml      # scores against the simulator's truth
+          align_to_ground_truth: true             # the robot's map frame is its first keyframe's pose

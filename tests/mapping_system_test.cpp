@@ -86,7 +86,9 @@ TEST(MappingSystem, OdometryAndPoseGraphMapTheSimulatorsScans) {
              "          topics: [{topic: semmap/keyframes, write_clouds: false}, {topic: semmap/odometry},\n"
              "                   {topic: semmap/poses}, {topic: semmap/map_cloud}, {topic: semmap/ground_truth},\n"
              "                   {topic: semmap/occupancy}, {topic: semmap/pick_slots}, {topic: semmap/decluttered},\n"
-             "                   {topic: semmap/flow}, {topic: semmap/storage}]\n");
+             "                   {topic: semmap/flow}, {topic: semmap/storage}]\n"
+             "      - type: report\n"
+             "        params: {out_dir: " + dir + "/report, truth_world: " + world + ", align_to_ground_truth: true}\n");
   LaunchedProcess launcher({launcher_path(), dir + "/launch.yaml"}, unique_domain_id(), dir + "/launch.log");
   ASSERT_EQ(launcher.wait(150s), 0) << launcher.log();
 
@@ -212,6 +214,21 @@ TEST(MappingSystem, OdometryAndPoseGraphMapTheSimulatorsScans) {
       EXPECT_NEAR(flow_recorded.locations[i].p, flow_on_stop.locations[i].p, 1e-9);
     }
   }
+
+  // The report component (last, so it stops after the others published) read the layers as a
+  // fleet manager would: the same pick-slots and grid the components wrote on stop, an image per
+  // layer, and, aligned to the ground truth, pick-slots that are real ones (a misaligned map
+  // scores a precision near 0.15 here).
+  const nlohmann::json report = nlohmann::json::parse(read_file(dir + "/report/summary.json"));
+  EXPECT_EQ(report.at("layers").at("pick_slots").at("slots"), slots_on_stop.size()) << report.dump();
+  EXPECT_EQ(report.at("layers").at("occupancy").at("width"), written.width);
+  EXPECT_EQ(report.at("layers").at("occupancy").at("height"), written.height);
+  EXPECT_EQ(report.at("layers").at("keyframes"), keyframes.size());
+  EXPECT_GT(report.at("scores").at("pick_slots_seen").at("precision").get<double>(), 0.8) << report.dump();
+  for (const std::string image : {"occupancy", "decluttered", "pick_slots", "storage"}) {
+    EXPECT_TRUE(fs::exists(dir + "/report/" + image + ".png")) << image;
+  }
+  EXPECT_NE(launcher.log().find("robot1/report:   pick-slots"), std::string::npos) << launcher.log();
   fs::remove_all(dir);
 }
 

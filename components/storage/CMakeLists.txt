@@ -7,4 +7,4 @@ semmap_add_library(storage
 target_include_directories(semmap_storage SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 semmap_add_test(storage_tests SOURCES tests/storage_finder_test.cpp tests/storage_output_test.cpp tests/storage_evaluation_test.cpp LIBS semmap::storage)
-semmap_add_node(storage SOURCES node/storage_node.cpp LIBS semmap_declutter_node semmap::flow_msg)
+semmap_add_node(storage SOURCES node/storage_node.cpp node/storage_convert.cpp LIBS semmap_declutter_node semmap::flow_msg)

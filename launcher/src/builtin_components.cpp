@@ -10,6 +10,7 @@
 #include "flow_node.hpp"
 #include "storage_node.hpp"
 #include "places_node.hpp"
+#include "report_node.hpp"
 #include "sim_node.hpp"
 
 namespace semmap::launcher {
@@ -27,6 +28,7 @@ runtime::ComponentRegistry builtin_components() {
   flow::register_flow_component(registry);
   storage::register_storage_component(registry);
   places::register_places_component(registry);
+  report::register_report_component(registry);
   return registry;
 }
 

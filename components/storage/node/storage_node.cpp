@@ -18,6 +18,7 @@
 
 #include "declutter_convert.hpp"
 #include "flow_convert.hpp"
+#include "storage_convert.hpp"
 #include "semmap/core/format.hpp"
 #include "semmap/runtime/convert.hpp"
 #include "semmap/runtime/reader.hpp"
@@ -30,40 +31,6 @@
 
 namespace semmap::storage {
 namespace {
-
-msg::Point2 point(const Eigen::Vector2d& p) {
-  msg::Point2 m;
-  m.x(p.x());
-  m.y(p.y());
-  return m;
-}
-
-void to_msg(const StorageResult& r, msg::StorageRegions& out) {
-  out.used_flow(r.used_flow);
-  out.busy_intensity_threshold(r.busy_intensity_threshold);
-  out.traversable_area_m2(r.traversable_area_m2);
-  out.busy_area_m2(r.busy_area_m2);
-  out.storage_area_m2(r.storage_area_m2);
-  out.regions().resize(r.regions.size());
-  for (std::size_t i = 0; i < r.regions.size(); ++i) {
-    const StorageRegion& region = r.regions[i];
-    msg::StorageRegion& m = out.regions()[i];
-    m.id(static_cast<std::uint32_t>(region.id));
-    m.area_m2(region.area_m2);
-    m.centroid(point(region.centroid_m));
-    for (const Eigen::Vector2d& p : region.polygon_m) m.polygon().push_back(point(p));
-  }
-  out.busy_locations().clear();
-  for (const Eigen::Vector2d& p : r.busy_locations_m) out.busy_locations().push_back(point(p));
-  out.resolution_m(r.grid.resolution_m);
-  out.width(static_cast<std::uint32_t>(r.grid.width));
-  out.height(static_cast<std::uint32_t>(r.grid.height));
-  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();
-  origin.translation() = Eigen::Vector3d(r.grid.origin_x_m, r.grid.origin_y_m, 0.0);
-  origin.linear() = Eigen::AngleAxisd(r.grid.origin_yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  out.origin(runtime::to_msg(origin));
-  out.mask(r.storage);
-}
 
 class StorageNode : public runtime::Component {
  public:
