@@ -33,7 +33,13 @@ Locator_t udpv4_locator(const std::string& address) {
 void apply_network_settings(const DdsSettings& settings, fdds::DomainParticipantQos& qos) {
   auto& builtin = qos.wire_protocol().builtin;
   for (const std::string& peer : settings.peers) builtin.initialPeersList.push_back(udpv4_locator(peer));
-  if (settings.interfaces.empty()) return;
+  // The host itself is a peer too: without multicast, two processes of one host (a component in
+  // its own process and the launcher) find each other only by announcing to their own addresses.
+  if (settings.interfaces.empty()) {
+    builtin.initialPeersList.push_back(udpv4_locator("127.0.0.1"));
+    return;
+  }
+  for (const std::string& address : settings.interfaces) builtin.initialPeersList.push_back(udpv4_locator(address));
   builtin.metatrafficUnicastLocatorList.clear();
   for (const std::string& address : settings.interfaces) {
     builtin.metatrafficUnicastLocatorList.push_back(udpv4_locator(address));
