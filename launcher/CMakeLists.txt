@@ -4,7 +4,7 @@ add_library(semmap_launcher_lib STATIC
 target_include_directories(semmap_launcher_lib PUBLIC src)
 target_link_libraries(semmap_launcher_lib PUBLIC semmap::runtime semmap_player_node semmap_recorder_node semmap_sim_node
   semmap_odometry_node semmap_pose_graph_node semmap_occupancy_node semmap_shelves_node semmap_declutter_node
-  semmap_flow_node semmap_storage_node semmap_places_node)
+  semmap_flow_node semmap_storage_node semmap_places_node semmap_fleet_node)
 semmap_target_defaults(semmap_launcher_lib)
 
 add_executable(semmap-launch src/launch_main.cpp)

@@ -11,6 +11,7 @@
 #include "storage_node.hpp"
 #include "places_node.hpp"
 #include "sim_node.hpp"
+#include "fleet_node.hpp"
 
 namespace semmap::launcher {
 
@@ -27,6 +28,7 @@ runtime::ComponentRegistry builtin_components() {
   flow::register_flow_component(registry);
   storage::register_storage_component(registry);
   places::register_places_component(registry);
+  fleet::register_fleet_map_component(registry);
   return registry;
 }
 

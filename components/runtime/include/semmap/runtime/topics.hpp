@@ -6,7 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "semmap/core/fleet_robot_id.hpp"
+
 namespace semmap::runtime {
+
+// The fleet map's instance of every topic (docs/fleet.md).
+using semmap::kFleetRobotId;
 
 struct TopicSpec {
   std::string name;         // DDS topic name
