@@ -21,3 +21,10 @@ semmap_add_test(places_tool_tests SOURCES places_tool_test.cpp places_system_tes
 if(TARGET places_tool_tests)
   add_dependencies(places_tool_tests semmap semmap-launch)
 endif()
+
+# The fleet map: two simulated robots and the fleet under the launcher.
+semmap_add_test(fleet_system_tests SOURCES fleet_system_test.cpp
+  LIBS semmap_test_harness semmap::core LABELS system TIMEOUT 180 COST 40)
+if(TARGET fleet_system_tests)
+  add_dependencies(fleet_system_tests semmap-launch)
+endif()
