@@ -86,3 +86,8 @@ semmap_target_defaults(flow_bench)
 add_executable(places_bench places_bench.cpp)
 target_link_libraries(places_bench PRIVATE semmap::places)
 semmap_target_defaults(places_bench)
+
+# Serialized bytes per robot on the fleet's input topics (bench/fleet_f1.sh runs it).
+add_executable(fleet_wire_bench fleet_wire_bench.cpp)
+target_link_libraries(fleet_wire_bench PRIVATE semmap::runtime CLI11::CLI11)
+semmap_target_defaults(fleet_wire_bench)
