@@ -2,12 +2,14 @@
 # Pick-slot F1 of the fleet's merged map (two simulated robots, config/fleet_two_robots.yaml)
 # beside one robot's (the same config with robot2 left out: the fleet map of robot1 alone), on the
 # same world and the same simulated duration, each scored by semmap eval-shelves against the
-# simulator's pick-slots: over the whole warehouse, and over the slots within SEEN_M (x-y) of where
-# the run's robots drove (the rack faces along their aisles; F1 over the whole warehouse also
-# counts what a robot never came near). Also one robot for twice the duration (the distance both
-# robots drove together). Prints a markdown table, then the serialized bytes per robot and topic
-# during the two-robot run (build/bin/fleet_wire_bench).
+# simulator's pick-slots: over the whole warehouse (which counts every slot a robot never came
+# near as missed), and where the robots drove: recall over the truth slots within SEEN_M (x-y) of
+# the run's true trajectories, F1 of that recall with the whole run's precision.
+# Also one robot for twice the duration (the distance both robots drove together). Prints a
+# markdown table, then the serialized bytes per robot and topic during the two-robot run
+# (build/bin/fleet_wire_bench).
 #   bench/fleet_f1.sh [WORK_DIR] [DURATION_S]   (defaults: /tmp/fleet_f1, 60)
+#   EVAL_ONLY=1 bench/fleet_f1.sh ...           scores the runs already in WORK_DIR again
 set -euo pipefail
 cd "$(dirname "$0")/.."
 work=${1:-/tmp/fleet_f1}
@@ -35,7 +37,8 @@ for r in c["robots"]:
             p["simulation"]["duration_s"] = duration
             p["wait_for_readers"] = robots + 1          # every odometry and the fleet's places
         if comp["type"] == "odometry":
-            p["wait_for_keyframe_readers"] = robots + 2  # every pose graph, fleet_map, fleet occupancy
+            # every pose graph, fleet_map, fleet occupancy (and fleet_wire_bench in the two-robot run)
+            p["wait_for_keyframe_readers"] = robots + 2 + (1 if run == "two" else 0)
         if comp["type"] == "fleet_map":
             p["robots"] = p["robots"][:robots]
             p["wait_for_keyframe_readers"] = robots + 1
@@ -50,12 +53,12 @@ PY
 row() {  # RUN LABEL ROBOTS DURATION
   local run=$1
   local wire_pid=""
-  if [ "$run" = two ]; then  # bytes on the wire per robot, counted during the two-robot run
+  if [ "$run" = two ] && [ -z "${EVAL_ONLY:-}" ]; then  # bytes on the wire per robot, counted during the two-robot run
     ${WIRE_BENCH:-build/bin/fleet_wire_bench} > "$work/wire.md" 2> "$work/wire.log" &
     wire_pid=$!
     sleep 1
   fi
-  $launch "config/.fleet_f1_$run.yaml" > "$work/$run.log" 2>&1
+  [ -n "${EVAL_ONLY:-}" ] || $launch "config/.fleet_f1_$run.yaml" > "$work/$run.log" 2>&1
   if [ -n "$wire_pid" ]; then kill -INT "$wire_pid"; wait "$wire_pid" || true; fi
   # The truth slots near the run's true trajectories.
   python3 - "$truth" "$work/$run" "$seen_m" "$work/$run/truth_seen.json" <<'PY'
@@ -74,13 +77,13 @@ PY
   all=$($semmap eval-shelves --detected "$work/$run/shelves/slots.json" --truth "$truth" --json)
   seen=$($semmap eval-shelves --detected "$work/$run/shelves/slots.json" --truth "$work/$run/truth_seen.json" --json)
   kf=$(grep -oE 'fleet/fleet_map stopped: .*' "$work/$run.log" | sed 's/fleet\/fleet_map stopped: //')
-  python3 -c "import json,sys; a=json.loads(sys.argv[1]); s=json.loads(sys.argv[2]); print('| $2 | $4 s | %d | %d | %d | %d | %.3f | %.3f | %d | %d | %.3f | $kf |' % (a['true_positives']+a['false_negatives'], a['true_positives'], a['false_positives'], a['false_negatives'], a['precision'], a['f1'], s['true_positives']+s['false_negatives'], s['true_positives'], s['f1']))" "$all" "$seen"
+  python3 -c "import json,sys; a=json.loads(sys.argv[1]); s=json.loads(sys.argv[2]); n=s['true_positives']+s['false_negatives']; r=s['true_positives']/n if n else 0; p=a['precision']; print('| $2 | $4 s | %d | %d | %d | %d | %.3f | %.3f | %d | %.3f | %.3f | $kf |' % (a['true_positives']+a['false_negatives'], a['true_positives'], a['false_positives'], a['false_negatives'], p, a['f1'], n, r, 2*p*r/(p+r) if p+r else 0))" "$all" "$seen"
 }
 
 make_config two "$duration" 2
 make_config one "$duration" 1
 make_config one_long "$((duration * 2))" 1
-echo "| run | simulated | truth slots | TP | FP | FN | precision | F1 (whole) | slots within ${seen_m} m | TP there | F1 there | fleet keyframes |"
+echo "| run | simulated | truth slots | TP | FP | FN | precision | F1 (whole warehouse) | slots within ${seen_m} m of the route driven | recall there | F1 there | fleet keyframes |"
 echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
 row two "two robots (fleet)" 2 "$duration"
 row one "robot1 alone (fleet of one)" 1 "$duration"

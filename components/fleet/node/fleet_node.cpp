@@ -3,7 +3,7 @@
 // take. Out, under its own robot id: semmap/keyframes (every robot's keyframes, fleet ids and
 // stamps, pose in the fleet frame), semmap/poses (every placed keyframe in the fleet frame, after
 // any robot's graph republished), semmap/map_cloud (merged, at most every map_period_s and on
-// stop), semmap/people (in the fleet frame) and, with republish_scans, each keyframe's cloud on
+// stop), semmap/people (in the fleet frame, one time-ordered stream: PeopleMerger) and, with republish_scans, each keyframe's cloud on
 // semmap/scans (for places). The ordinary components then run on the fleet instance unchanged.
 #include "fleet_node.hpp"
 
@@ -24,6 +24,7 @@
 #include "semmap/core/tum.hpp"
 #include "semmap/fleet/fleet_map.hpp"
 #include "semmap/fleet/fleet_params.hpp"
+#include "semmap/fleet/people_merger.hpp"
 #include "semmap/runtime/convert.hpp"
 #include "semmap/runtime/reader.hpp"
 #include "semmap/runtime/work_queue.hpp"
@@ -53,6 +54,11 @@ class FleetMapNode : public runtime::Component {
     for (const FleetRobotOptions& robot : options_.robots) listed_.insert(robot.robot_id);
     map_period_s_ = params.optional("map_period_s", map_period_s_);
     params.check(require_non_negative("map_period_s", map_period_s_));
+    people_options_.reorder_window_s = params.optional("people_reorder_s", people_options_.reorder_window_s);
+    people_options_.merge_radius_m = params.optional("people_merge_m", people_options_.merge_radius_m);
+    if (auto e = people_options_.Validate()) {
+      params.check(OptionError{e->field == "reorder_window_s" ? "people_reorder_s" : "people_merge_m", e->rule});
+    }
     republish_scans_ = params.optional("republish_scans", republish_scans_);
     wait_for_keyframe_readers_ = params.optional("wait_for_keyframe_readers", wait_for_keyframe_readers_);
     params.check(require_non_negative("wait_for_keyframe_readers", wait_for_keyframe_readers_));
@@ -66,6 +72,7 @@ class FleetMapNode : public runtime::Component {
                                 "', which it also reads: run it under its own id (" + kFleetRobotId + ")");
     }
     fleet_ = std::make_unique<FleetMap>(options_);
+    people_ = std::make_unique<PeopleMerger>(people_options_);
     update_progress();
     keyframe_writer_ = std::make_unique<runtime::Writer<msg::KeyframePubSubType>>(context.participant, runtime::topics::kKeyframes);
     poses_writer_ = std::make_unique<runtime::Writer<msg::TrajectoryPubSubType>>(context.participant, runtime::topics::kPoses);
@@ -159,7 +166,8 @@ class FleetMapNode : public runtime::Component {
           poses_changed = fleet_->set_poses(p->robot_id, p->poses);
           map_stale = map_stale || poses_changed;
         } else {
-          publish_people(std::get<PeopleIn>(*event));
+          add_people(std::get<PeopleIn>(*event));
+          for (const PeopleScan& scan : people_->take_ready()) publish_people(scan);
         }
         if (poses_changed) publish_poses();
         if (map_stale && std::chrono::steady_clock::now() >= next_map) {
@@ -171,6 +179,7 @@ class FleetMapNode : public runtime::Component {
         update_progress();
       }
       if (map_stale) publish_map();
+      for (const PeopleScan& scan : people_->flush()) publish_people(scan);
       update_progress();
       for (const FleetRobotStatus& s : fleet_->status()) {
         if (!s.seen) context_->logger.warn("robot '" + s.robot_id + "' never published anything the fleet map reads");
@@ -210,17 +219,30 @@ class FleetMapNode : public runtime::Component {
     counters_.samples_out++;
   }
 
-  void publish_people(const PeopleIn& in) {
-    std::vector<Eigen::Vector2d> detections;
-    for (const auto& d : in.message.detections()) detections.emplace_back(d.x(), d.y());
-    const auto in_fleet = fleet_->people_in_fleet(in.robot_id, detections);
+  // Into the fleet frame, then into the merger: the fleet's flow tracker takes one scan per stamp, in order.
+  void add_people(const PeopleIn& in) {
+    std::vector<Eigen::Vector2d> positions;
+    for (const auto& d : in.message.detections()) positions.emplace_back(d.x(), d.y());
+    const auto in_fleet = fleet_->people_in_fleet(in.robot_id, positions);
     if (!in_fleet) return;
-    msg::PeopleDetections out = in.message;
-    out.robot_id(context_->robot_id);
-    out.header().frame_id("map");
+    std::vector<PersonDetection2D> detections;
     for (std::size_t i = 0; i < in_fleet->size(); ++i) {
-      out.detections()[i].x((*in_fleet)[i].x());
-      out.detections()[i].y((*in_fleet)[i].y());
+      detections.push_back({(*in_fleet)[i], in.message.detections()[i].confidence()});
+    }
+    people_->add(in.message.header().stamp_ns(), detections);
+  }
+
+  void publish_people(const PeopleScan& scan) {
+    msg::PeopleDetections out;
+    out.robot_id(context_->robot_id);
+    out.header().stamp_ns(scan.stamp_ns);
+    out.header().frame_id("map");
+    for (const PersonDetection2D& d : scan.detections) {
+      msg::PersonDetection p;
+      p.x(d.position_m.x());
+      p.y(d.position_m.y());
+      p.confidence(d.confidence);
+      out.detections().push_back(p);
     }
     people_writer_->write(out);
     counters_.samples_out++;
@@ -238,6 +260,7 @@ class FleetMapNode : public runtime::Component {
       text += s.frame_known ? std::to_string(s.keyframes) + " keyframes, " + std::to_string(s.posed) + " placed"
                             : "frame unknown, " + std::to_string(s.held) + " keyframes held";
     }
+    if (people_->dropped_late() > 0) text += "; " + std::to_string(people_->dropped_late()) + " people scans too late";
     std::lock_guard<std::mutex> lock(progress_mutex_);
     progress_ = text.empty() ? "no robot seen" : text;
   }
@@ -257,6 +280,8 @@ class FleetMapNode : public runtime::Component {
   std::string out_dir_;
   runtime::ComponentContext* context_ = nullptr;
   std::unique_ptr<FleetMap> fleet_;
+  PeopleMergeOptions people_options_;
+  std::unique_ptr<PeopleMerger> people_;
   runtime::WorkQueue<Event> events_;  // unbounded: keyframes are lossless
   std::unique_ptr<runtime::Reader<msg::KeyframePubSubType>> keyframe_reader_;
   std::unique_ptr<runtime::Reader<msg::TrajectoryPubSubType>> poses_reader_;
