@@ -44,8 +44,6 @@ for r in c["robots"]:
             p["wait_for_keyframe_readers"] = robots + 1
         if "out_dir" in p:
             p["out_dir"] = p["out_dir"].replace("../output/fleet", f"{work}/{run}")
-        if comp["type"] == "recorder":
-            p["topics"].append({"topic": "semmap/keyframes", "write_clouds": False})
 yaml.safe_dump(c, open(f"config/.fleet_f1_{run}.yaml", "w"), sort_keys=False)
 PY
 }

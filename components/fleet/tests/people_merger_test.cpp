@@ -18,7 +18,9 @@ TEST(PeopleMerger, DefaultsValidateAndBadValuesAreNamed) {
 }
 
 TEST(PeopleMerger, OneScanPerStampInOrderAfterTheWindow) {
-  PeopleMerger merger(PeopleMergeOptions{});  // 0.3 s window
+  PeopleMergeOptions options;
+  options.reorder_window_s = 0.3;
+  PeopleMerger merger(options);
   merger.add(1000 * kMs, {at(0, 0)});   // robot1 at 1.0 s
   merger.add(1100 * kMs, {at(1, 0)});   // robot1 at 1.1 s
   merger.add(1000 * kMs, {at(5, 5)});   // robot2 at 1.0 s, arriving later

@@ -19,7 +19,9 @@
 namespace semmap::fleet {
 
 struct PeopleMergeOptions {
-  double reorder_window_s = 0.3;  // how long (in stamps) a scan waits for other robots' of its time
+  // How long (in stamps) a scan waits for other robots' of its time: simulated robots' clocks are
+  // offset by their start skew (at 2x real time, 0.3 s let a fifth of one robot's scans come too late).
+  double reorder_window_s = 1.0;
   double merge_radius_m = 0.3;    // two robots' detections this close in one scan are one person; 0: never merged
 
   std::optional<OptionError> Validate() const;
