@@ -54,10 +54,10 @@ class FleetMapNode : public runtime::Component {
     for (const FleetRobotOptions& robot : options_.robots) listed_.insert(robot.robot_id);
     map_period_s_ = params.optional("map_period_s", map_period_s_);
     params.check(require_non_negative("map_period_s", map_period_s_));
-    people_options_.reorder_window_s = params.optional("people_reorder_s", people_options_.reorder_window_s);
+    people_options_.silence_s = params.optional("people_silence_s", people_options_.silence_s);
     people_options_.merge_radius_m = params.optional("people_merge_m", people_options_.merge_radius_m);
     if (auto e = people_options_.Validate()) {
-      params.check(OptionError{e->field == "reorder_window_s" ? "people_reorder_s" : "people_merge_m", e->rule});
+      params.check(OptionError{e->field == "silence_s" ? "people_silence_s" : "people_merge_m", e->rule});
     }
     republish_scans_ = params.optional("republish_scans", republish_scans_);
     wait_for_keyframe_readers_ = params.optional("wait_for_keyframe_readers", wait_for_keyframe_readers_);
@@ -167,7 +167,7 @@ class FleetMapNode : public runtime::Component {
           map_stale = map_stale || poses_changed;
         } else {
           add_people(std::get<PeopleIn>(*event));
-          for (const PeopleScan& scan : people_->take_ready()) publish_people(scan);
+          for (const PeopleScan& scan : people_->take_ready(wall_s())) publish_people(scan);
         }
         if (poses_changed) publish_poses();
         if (map_stale && std::chrono::steady_clock::now() >= next_map) {
@@ -229,7 +229,7 @@ class FleetMapNode : public runtime::Component {
     for (std::size_t i = 0; i < in_fleet->size(); ++i) {
       detections.push_back({(*in_fleet)[i], in.message.detections()[i].confidence()});
     }
-    people_->add(in.message.header().stamp_ns(), detections);
+    people_->add(in.robot_id, in.message.header().stamp_ns(), detections, wall_s());
   }
 
   void publish_people(const PeopleScan& scan) {
@@ -246,6 +246,10 @@ class FleetMapNode : public runtime::Component {
     }
     people_writer_->write(out);
     counters_.samples_out++;
+  }
+
+  static double wall_s() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   }
 
   void update_progress() {

@@ -7,9 +7,9 @@
 namespace semmap::fleet {
 
 std::optional<OptionError> PeopleMergeOptions::Validate() const {
-  if (auto e = require_non_negative("reorder_window_s", reorder_window_s)) return e;
+  if (auto e = require_non_negative("silence_s", silence_s)) return e;
   if (auto e = require_non_negative("merge_radius_m", merge_radius_m)) return e;
-  if (!std::isfinite(reorder_window_s)) return OptionError{"reorder_window_s", "must be finite"};
+  if (!std::isfinite(silence_s)) return OptionError{"silence_s", "must be finite"};
   if (!std::isfinite(merge_radius_m)) return OptionError{"merge_radius_m", "must be finite"};
   return std::nullopt;
 }
@@ -18,21 +18,29 @@ PeopleMerger::PeopleMerger(const PeopleMergeOptions& options) : options_(options
   if (auto e = options_.Validate()) throw std::invalid_argument("people merge: " + e->field + ": " + e->rule);
 }
 
-void PeopleMerger::add(std::int64_t stamp_ns, const std::vector<PersonDetection2D>& detections) {
+void PeopleMerger::add(const std::string& robot_id, std::int64_t stamp_ns,
+                       const std::vector<PersonDetection2D>& detections, double now_s) {
+  Stream& stream = streams_[robot_id];
+  stream.newest_ns = std::max(stream.newest_ns, stamp_ns);
+  stream.heard_s = now_s;
   if (last_sent_ns_ && stamp_ns <= *last_sent_ns_) {
     ++dropped_late_;
     return;
   }
   std::vector<PersonDetection2D>& scan = waiting_[stamp_ns];
   scan.insert(scan.end(), detections.begin(), detections.end());
-  newest_ns_ = std::max(newest_ns_.value_or(stamp_ns), stamp_ns);
 }
 
-std::vector<PeopleScan> PeopleMerger::take_ready() {
+std::vector<PeopleScan> PeopleMerger::take_ready(double now_s) {
   std::vector<PeopleScan> ready;
-  if (!newest_ns_) return ready;
-  const auto window_ns = static_cast<std::int64_t>(std::llround(options_.reorder_window_s * 1e9));
-  while (!waiting_.empty() && waiting_.begin()->first <= *newest_ns_ - window_ns) {
+  // The watermark: the oldest of the newest stamps of the robots heard from recently.
+  std::optional<std::int64_t> watermark;
+  for (const auto& [robot, stream] : streams_) {
+    if (now_s - stream.heard_s > options_.silence_s) continue;
+    watermark = std::min(watermark.value_or(stream.newest_ns), stream.newest_ns);
+  }
+  if (!watermark) return flush();  // everyone fell silent: nothing more is coming for now
+  while (!waiting_.empty() && waiting_.begin()->first <= *watermark) {
     auto node = waiting_.extract(waiting_.begin());
     last_sent_ns_ = node.key();
     ready.push_back(merged(node.key(), std::move(node.mapped())));
