@@ -5,7 +5,9 @@
 // occupancy grid must be published under robot_id "fleet".
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -80,7 +82,8 @@ TEST(FleetSystem, TwoRobotsMergeIntoTheFleetFrameAndTheFleetsLayersArePublished)
                  "          out_dir: " + dir + "/out\n"
                  "          all_robots: true\n"
                  "          topics: [{topic: semmap/ground_truth}, {topic: semmap/poses}, {topic: semmap/occupancy},\n"
-                 "                   {topic: semmap/map_cloud, write_clouds: false}, {topic: semmap/places}]\n");
+                 "                   {topic: semmap/map_cloud, write_clouds: false}, {topic: semmap/places},\n"
+                 "                   {topic: semmap/people}]\n");
   LaunchedProcess launcher({launcher_path(), dir + "/launch.yaml"}, unique_domain_id(), dir + "/launch.log");
   ASSERT_EQ(launcher.wait(170s), 0) << launcher.log();
   const std::string log = launcher.log();
@@ -140,6 +143,34 @@ TEST(FleetSystem, TwoRobotsMergeIntoTheFleetFrameAndTheFleetsLayersArePublished)
   EXPECT_LT(published.origin_y_m, 2.775) << "robot1's aisle inside";
   EXPECT_GT(published.origin_y_m + published.height * published.resolution_m, 37.775) << "robot2's aisle inside";
   EXPECT_FALSE(fs::exists(dir + "/out/robot1/occupancy.yaml")) << "no robot ran an occupancy of its own";
+
+  // The fleet's people: one time-ordered stream (the flow tracker drops a scan not newer than the
+  // last), each detection one of a robot's at that stamp (the sim's are in the world frame, the
+  // fleet frame: passed on; the recorder prints 6 decimals).
+  std::multimap<std::int64_t, Eigen::Vector2d> robot_people;
+  for (const std::string id : {"robot1", "robot2"}) {
+    for (const std::string& row : csv_rows(dir + "/out/" + id + "/people.csv")) {
+      double x = 0, y = 0, c = 0;
+      long long stamp = 0;
+      ASSERT_EQ(std::sscanf(row.c_str(), "%lld,%lf,%lf,%lf", &stamp, &x, &y, &c), 4) << row;
+      robot_people.emplace(stamp, Eigen::Vector2d(x, y));
+    }
+  }
+  const std::vector<std::string> fleet_people = csv_rows(dir + "/out/fleet/people.csv");
+  ASSERT_GT(fleet_people.size(), 20u) << "8 walkers in the warehouse over 15 s";
+  long long previous = 0;
+  std::size_t matched = 0;
+  for (const std::string& row : fleet_people) {
+    double x = 0, y = 0, c = 0;
+    long long stamp = 0;
+    ASSERT_EQ(std::sscanf(row.c_str(), "%lld,%lf,%lf,%lf", &stamp, &x, &y, &c), 4) << row;
+    EXPECT_GE(stamp, previous) << "fleet people out of stamp order";
+    previous = stamp;
+    const auto [first, last] = robot_people.equal_range(stamp);
+    matched += std::any_of(first, last, [&](const auto& p) { return (p.second - Eigen::Vector2d(x, y)).norm() < 1e-5; });
+  }
+  // The recorder's VOLATILE people readers may match the robots' writers a few scans late.
+  EXPECT_GE(static_cast<double>(matched), 0.95 * static_cast<double>(fleet_people.size()));
 
   // places ran on the fleet's keyframe clouds (semmap/scans of "fleet").
   EXPECT_TRUE(fs::exists(dir + "/out/fleet/places.json")) << log;
