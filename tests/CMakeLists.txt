@@ -28,3 +28,10 @@ semmap_add_test(multihost_tests SOURCES multihost_test.cpp
 if(TARGET multihost_tests)
   add_dependencies(multihost_tests semmap-launch)
 endif()
+
+# The fleet map: two simulated robots and the fleet under the launcher.
+semmap_add_test(fleet_system_tests SOURCES fleet_system_test.cpp
+  LIBS semmap_test_harness semmap::core LABELS system TIMEOUT 180 COST 40)
+if(TARGET fleet_system_tests)
+  add_dependencies(fleet_system_tests semmap-launch)
+endif()

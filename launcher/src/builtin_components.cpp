@@ -12,6 +12,7 @@
 #include "places_node.hpp"
 #include "report_node.hpp"
 #include "sim_node.hpp"
+#include "fleet_node.hpp"
 
 namespace semmap::launcher {
 
@@ -29,6 +30,7 @@ runtime::ComponentRegistry builtin_components() {
   storage::register_storage_component(registry);
   places::register_places_component(registry);
   report::register_report_component(registry);
+  fleet::register_fleet_map_component(registry);
   return registry;
 }
 
