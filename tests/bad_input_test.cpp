@@ -62,7 +62,7 @@ TEST(BadInput, UnknownComponentTypeListsTheKnownOnes) {
   write_file(dir + "/c.yaml", "robots:\n  - id: r1\n    components:\n      - type: lidar_driver\n");
   const LauncherRun run = run_launcher({"--check", dir + "/c.yaml"}, dir);
   EXPECT_EQ(run.exit_code, 2);
-  EXPECT_NE(run.output.find("unknown component type 'lidar_driver' (known types: declutter, flow, occupancy, odometry, places, player, pose_graph, recorder, report, shelves, sim, storage)"), std::string::npos)
+  EXPECT_NE(run.output.find("unknown component type 'lidar_driver' (known types: declutter, fleet_map, flow, occupancy, odometry, places, player, pose_graph, recorder, report, shelves, sim, storage)"), std::string::npos)
       << run.output;
 }
 
