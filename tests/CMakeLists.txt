@@ -21,3 +21,16 @@ semmap_add_test(places_tool_tests SOURCES places_tool_test.cpp places_system_tes
 if(TARGET places_tool_tests)
   add_dependencies(places_tool_tests semmap semmap-launch)
 endif()
+
+# DDS Security: credentials from scripts/make_security.sh, probes that write and read the map topic
+# with and without them.
+if(SEMMAP_BUILD_TESTS)
+  add_executable(semmap_dds_probe dds_probe.cpp)
+  target_link_libraries(semmap_dds_probe PRIVATE semmap::runtime CLI11::CLI11)
+  semmap_target_defaults(semmap_dds_probe)
+endif()
+semmap_add_test(security_tests SOURCES security_test.cpp
+  LIBS semmap_test_harness LABELS system TIMEOUT 120 COST 20)
+if(TARGET security_tests)
+  add_dependencies(security_tests semmap_dds_probe semmap-launch)
+endif()

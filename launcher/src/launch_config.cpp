@@ -3,6 +3,7 @@
 #include <set>
 
 #include "semmap/core/format.hpp"
+#include "semmap/runtime/dds_config.hpp"
 
 namespace semmap::launcher {
 
@@ -19,18 +20,8 @@ std::optional<OptionError> RestartPolicy::Validate() const {
 namespace {
 
 runtime::DdsSettings read_dds(const config::Node& root) {
-  runtime::DdsSettings dds;
-  if (auto node = root.optional_child("dds")) {
-    dds.domain_id = node->optional("domain_id", dds.domain_id);
-    dds.participant_profile = node->optional("profile", dds.participant_profile);
-    if (node->has("profiles_file")) dds.profiles_file = node->resolve_path(node->required<std::string>("profiles_file"));
-    dds.peers = node->optional_list<std::string>("peers", {});
-    dds.interfaces = node->optional_list<std::string>("interfaces", {});
-    if (auto error = dds.Validate()) {
-      node->fail(error->field == "participant_profile" ? "profile" : error->field, error->rule);
-    }
-  }
-  return dds;
+  if (auto node = root.optional_child("dds")) return runtime::read_dds_settings(*node);
+  return {};
 }
 
 }  // namespace

@@ -70,7 +70,8 @@ int run_launch(LaunchConfig& config) {
   const runtime::Logger log("", "launcher");
   const int domain = runtime::effective_domain_id(config.dds);
   log.info("config " + config.path + ": " + std::to_string(config.components.size()) + " component(s), DDS domain " +
-           std::to_string(domain) + ", profile " + config.dds.participant_profile);
+           std::to_string(domain) + ", profile " + config.dds.participant_profile +
+           (config.dds.security.enabled() ? ", DDS Security as " + config.dds.security.identity_certificate : ""));
 
   // Inline components share one participant; own-process ones get theirs in the child.
   std::shared_ptr<runtime::Participant> participant;

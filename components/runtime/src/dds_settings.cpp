@@ -34,6 +34,7 @@ std::optional<OptionError> DdsSettings::Validate() const {
   if ((!peers.empty() || !interfaces.empty()) && participant_profile != "semmap_network") {
     return OptionError{"peers", "peers and interfaces apply to the semmap_network profile only"};
   }
+  if (auto error = security.Validate()) return OptionError{"security." + error->field, error->rule};
   return std::nullopt;
 }
 

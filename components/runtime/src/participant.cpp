@@ -78,11 +78,20 @@ Participant::Participant(const DdsSettings& settings, const std::string& name) {
     throw DdsError("no DDS participant profile named '" + settings.participant_profile + "'");
   }
   if (settings.participant_profile == "semmap_network") apply_network_settings(settings, qos);
+  // Security rides on top of the profile's transports (semmap_local stays local).
+  for (const auto& [key, value] : settings.security.fastdds_properties()) {
+    qos.properties().properties().emplace_back(key, value);
+  }
   qos.name(name);
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id_), qos);
   if (participant_ == nullptr) {
+    const std::string security =
+        settings.security.enabled()
+            ? " and DDS Security (certificate " + settings.security.identity_certificate +
+                  "; Fast DDS's log above says which file or signature it rejected)"
+            : "";
     throw DdsError("cannot create a DDS participant on domain " + std::to_string(domain_id_) + " with profile " +
-                   settings.participant_profile);
+                   settings.participant_profile + security);
   }
 }
 

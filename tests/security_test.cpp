@@ -1,0 +1,150 @@
+// DDS Security end to end, real processes over real Fast DDS on a domain of the test's own:
+// scripts/make_security.sh makes the credentials, semmap_dds_probe processes write and read
+// semmap/occupancy (map QoS, as the fleet map goes out) with the config's dds.security block or
+// without it. Participants with credentials exchange the map; one without credentials neither
+// receives it nor gets its own samples into a secure reader; one whose permissions only allow
+// subscribing cannot create a writer.
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "process_harness.hpp"
+
+namespace semmap::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string probe_path() { return std::string(SEMMAP_BINARY_DIR) + "/bin/semmap_dds_probe"; }
+
+// Runs scripts/make_security.sh OUT NAMES...; false (with its output in `log`) when it fails.
+bool make_credentials(const std::string& out, const std::string& names, std::string& log) {
+  const std::string log_path = out + ".log";
+  const std::string command =
+      std::string(SEMMAP_SOURCE_DIR) + "/scripts/make_security.sh " + out + " " + names + " > " + log_path + " 2>&1";
+  const int rc = std::system(command.c_str());
+  log = read_file(log_path);
+  return rc == 0;
+}
+
+std::vector<std::string> lines_starting(const std::string& log, const std::string& prefix) {
+  std::vector<std::string> lines;
+  std::istringstream in(log);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(prefix, 0) == 0) lines.push_back(line.substr(prefix.size()));
+  }
+  return lines;
+}
+
+// robot_ids of the grids a reader printed.
+std::set<std::string> received_robots(const std::string& log) {
+  std::set<std::string> robots;
+  for (const std::string& rest : lines_starting(log, "RECEIVED ")) robots.insert(rest.substr(0, rest.find(' ')));
+  return robots;
+}
+
+// The latest "MATCHED n" a probe printed (0 before any).
+int last_matched(const std::string& log) {
+  const auto lines = lines_starting(log, "MATCHED ");
+  return lines.empty() ? 0 : std::stoi(lines.back());
+}
+
+class Security : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (std::system("command -v openssl > /dev/null 2>&1") != 0) {
+      GTEST_SKIP() << "openssl is not installed (Debian package openssl; scripts/setup.sh installs it)";
+    }
+    dir_ = make_temp_dir("security");
+    std::string log;
+    ASSERT_TRUE(make_credentials(dir_ + "/creds", "fleet manager:ro", log)) << log;
+    write_file(dir_ + "/fleet.yaml", "dds:\n  security: {dir: creds, identity: fleet}\n");
+    write_file(dir_ + "/manager.yaml", "dds:\n  security: {dir: creds, identity: manager}\n");
+    write_file(dir_ + "/plain.yaml", "dds:\n  profile: semmap_local\n");
+  }
+  void TearDown() override {
+    if (!dir_.empty()) std::filesystem::remove_all(dir_);
+  }
+  std::vector<std::string> probe(const std::string& config, const std::string& role, const std::string& robot = "") {
+    std::vector<std::string> args = {probe_path(), "--config", dir_ + "/" + config, "--role", role};
+    if (!robot.empty()) args.insert(args.end(), {"--robot-id", robot});
+    return args;
+  }
+  std::string dir_;
+};
+
+TEST_F(Security, OnlyParticipantsWithCredentialsReadAndWriteTheMapTopic) {
+  const int domain = unique_domain_id();
+  LaunchedProcess secure_writer(probe("fleet.yaml", "write", "fleet"), domain, dir_ + "/secure_writer.log");
+  LaunchedProcess secure_reader(probe("manager.yaml", "read"), domain, dir_ + "/secure_reader.log");
+  LaunchedProcess plain_reader(probe("plain.yaml", "read"), domain, dir_ + "/plain_reader.log");
+  LaunchedProcess plain_writer(probe("plain.yaml", "write", "intruder"), domain, dir_ + "/plain_writer.log");
+  auto all_logs = [&] {
+    return "--- secure writer:\n" + secure_writer.log() + "--- secure reader:\n" + secure_reader.log() +
+           "--- plain reader:\n" + plain_reader.log() + "--- plain writer:\n" + plain_writer.log();
+  };
+
+  // (a) With credentials: the secure reader authenticates, matches and receives the fleet's map.
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(eventually([&] { return received_robots(secure_reader.log()).count("fleet") > 0; }, 30s)) << all_logs();
+  const double secure_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Control: the two plain participants do talk to each other on this domain and topic, so the
+  // plain reader's silence below is the security's doing, not a broken reader.
+  ASSERT_TRUE(eventually([&] { return received_robots(plain_reader.log()).count("intruder") > 0; }, 30s))
+      << all_logs();
+
+  // (d) Credentials whose permissions only allow subscribing: no writer on the topic.
+  LaunchedProcess denied_writer(probe("manager.yaml", "write", "manager"), domain, dir_ + "/denied_writer.log");
+  EXPECT_EQ(denied_writer.wait(30s), 3) << denied_writer.log();
+  EXPECT_EQ(lines_starting(denied_writer.log(), "WROTE ").size(), 0u) << denied_writer.log();
+  EXPECT_NE(denied_writer.log().find("REFUSED: cannot create a writer on semmap/occupancy"), std::string::npos)
+      << denied_writer.log();
+
+  // Wait: every participant re-announces itself every 3 s (Fast DDS's SPDP announcement period);
+  // 4 s more after both pairs already exchange data gives a plain participant at least one more
+  // announcement of the secure ones to match on, were it accepted. The secure pair needed secure_s.
+  const std::size_t written_before = lines_starting(secure_writer.log(), "WROTE ").size();
+  std::this_thread::sleep_for(4s);
+  const std::size_t written_during = lines_starting(secure_writer.log(), "WROTE ").size() - written_before;
+  EXPECT_GE(written_during, 20u) << "the secure writer (every 100 ms) should have kept writing";
+  std::cout << "secure reader received after " << secure_s << " s; " << written_during
+            << " more grids written during the 4 s wait\n";
+
+  // (b) Without credentials: nothing of the secure writer arrives, and it never matches.
+  EXPECT_EQ(received_robots(plain_reader.log()), std::set<std::string>{"intruder"}) << all_logs();
+  EXPECT_EQ(last_matched(plain_reader.log()), 1) << "the plain reader matched a secure writer\n" << all_logs();
+  // (c) A writer without credentials (and the refused one) does not reach the secure reader.
+  EXPECT_EQ(received_robots(secure_reader.log()), std::set<std::string>{"fleet"}) << all_logs();
+  EXPECT_EQ(last_matched(secure_reader.log()), 1) << all_logs();
+  EXPECT_EQ(last_matched(secure_writer.log()), 1) << "only the secure reader should match\n" << all_logs();
+
+  for (LaunchedProcess* p : {&secure_writer, &secure_reader, &plain_reader, &plain_writer}) {
+    p->signal(SIGTERM);
+    EXPECT_EQ(p->wait(20s), 0) << p->log();
+  }
+}
+
+TEST_F(Security, AMissingFileIsNamedWithItsKey) {
+  std::filesystem::remove(dir_ + "/creds/fleet/key.pem");
+  const std::string config = dir_ + "/launch.yaml";
+  write_file(config,
+             "dds:\n  security:\n    dir: creds\n    identity: fleet\n"
+             "robots:\n  - id: r1\n    components:\n      - {type: player, params: {synthetic: {scan_count: 1}}}\n");
+  LaunchedProcess check({launcher_path(), "--check", config}, unique_domain_id(), dir_ + "/check.log");
+  EXPECT_EQ(check.wait(30s), 2) << check.log();
+  EXPECT_NE(check.log().find("dds.security.private_key: " + dir_ + "/creds/fleet/key.pem: no such file"),
+            std::string::npos)
+      << check.log();
+
+  // The probe reads the same block with the same code: the same message.
+  LaunchedProcess probe_run(probe("fleet.yaml", "write", "fleet"), unique_domain_id(), dir_ + "/probe.log");
+  EXPECT_EQ(probe_run.wait(30s), 2) << probe_run.log();
+  EXPECT_NE(probe_run.log().find("dds.security.private_key"), std::string::npos) << probe_run.log();
+}
+
+}  // namespace
+}  // namespace semmap::testing
