@@ -86,3 +86,9 @@ semmap_target_defaults(flow_bench)
 add_executable(places_bench places_bench.cpp)
 target_link_libraries(places_bench PRIVATE semmap::places)
 semmap_target_defaults(places_bench)
+
+# DDS Security's cost on a map message: OccupancyGrid round trips with and without the builtin plugins.
+add_executable(security_bench security_bench.cpp)
+target_link_libraries(security_bench PRIVATE semmap::runtime)
+target_compile_definitions(security_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+semmap_target_defaults(security_bench)

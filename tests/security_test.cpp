@@ -128,6 +128,29 @@ TEST_F(Security, OnlyParticipantsWithCredentialsReadAndWriteTheMapTopic) {
   }
 }
 
+TEST_F(Security, TheLauncherAndItsOwnProcessComponentsTalkSecurelyAndStayLocal) {
+  // A player thread in the launcher and a recorder in a process of its own: two participants,
+  // both with robot1's credentials, exchanging semmap/scans (covered by the semmap/* rule).
+  std::string log;
+  ASSERT_TRUE(make_credentials(dir_ + "/creds", "robot1", log)) << log;
+  write_file(dir_ + "/launch.yaml",
+             "dds:\n  security: {dir: creds, identity: robot1}\n"
+             "robots:\n  - id: r1\n    components:\n"
+             "      - {type: player, params: {rate_hz: 10, loops: 0, synthetic: {scan_count: 5, points_per_ring: 50}}}\n"
+             "      - {type: recorder, process: own, params: {out_dir: " + dir_ +
+                 "/out, topics: [{topic: semmap/scans, write_clouds: false}]}}\n");
+  const std::string igmp_before = read_file("/proc/net/igmp");
+  LaunchedProcess launcher({launcher_path(), dir_ + "/launch.yaml"}, unique_domain_id(), dir_ + "/launch.log");
+  EXPECT_TRUE(eventually([&] { return csv_rows(dir_ + "/out/r1/scans/index.csv").size() >= 3; }, 30s))
+      << launcher.log();
+  EXPECT_NE(launcher.log().find("DDS Security as " + dir_ + "/creds/robot1/cert.pem"), std::string::npos)
+      << launcher.log();
+  // Security adds no transport: still no multicast group joined (semmap_local).
+  EXPECT_EQ(read_file("/proc/net/igmp"), igmp_before);
+  launcher.signal(SIGTERM);
+  EXPECT_EQ(launcher.wait(20s), 0) << launcher.log();
+}
+
 TEST_F(Security, AMissingFileIsNamedWithItsKey) {
   std::filesystem::remove(dir_ + "/creds/fleet/key.pem");
   const std::string config = dir_ + "/launch.yaml";
