@@ -3,11 +3,24 @@
 // semmap/occupancy (map QoS, as the fleet map goes out) with the config's dds.security block or
 // without it. Participants with credentials exchange the map; one without credentials neither
 // receives it nor gets its own samples into a secure reader; one whose permissions only allow
-// subscribing cannot create a writer.
+// subscribing cannot create a writer. A capture of the loopback interface shows that the secure
+// map and its topic name never cross it in clear text, and the launcher runs with credentials.
+#include <arpa/inet.h>
+#include <linux/if_packet.h>
+#include <net/ethernet.h>
+#include <net/if.h>
+#include <poll.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -52,6 +65,79 @@ int last_matched(const std::string& log) {
   const auto lines = lines_starting(log, "MATCHED ");
   return lines.empty() ? 0 : std::stoi(lines.back());
 }
+
+// Captures the UDP packets on the loopback interface (AF_PACKET, needs CAP_NET_RAW) and remembers
+// which of the given byte strings appeared in a packet to which DDS domain. Fast DDS's ports of
+// domain d are 7400 + 250 d ... + 249 (RTPS port mapping, PB 7400, DG 250); other processes on the
+// machine (other tests, other domains) are told apart by that.
+class LoopbackSniffer {
+ public:
+  explicit LoopbackSniffer(std::vector<std::string> needles) : needles_(std::move(needles)) {
+    fd_ = ::socket(AF_PACKET, SOCK_RAW, htons(ETH_P_ALL));
+    if (fd_ < 0) return;
+    // A large buffer, so a busy loopback (other tests, other builds) does not drop the few
+    // discovery packets that carry the topic names.
+    const int buffer_bytes = 32 << 20;
+    if (::setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &buffer_bytes, sizeof(buffer_bytes)) != 0) {
+      ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &buffer_bytes, sizeof(buffer_bytes));
+    }
+    sockaddr_ll address{};
+    address.sll_family = AF_PACKET;
+    address.sll_protocol = htons(ETH_P_ALL);
+    address.sll_ifindex = static_cast<int>(if_nametoindex("lo"));
+    if (address.sll_ifindex == 0 || ::bind(fd_, reinterpret_cast<sockaddr*>(&address), sizeof(address)) != 0) {
+      ::close(fd_);
+      fd_ = -1;
+      return;
+    }
+    thread_ = std::thread([this] { run(); });
+  }
+  ~LoopbackSniffer() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+    if (fd_ >= 0) ::close(fd_);
+  }
+  bool capturing() const { return fd_ >= 0; }
+  bool seen(const std::string& needle, int domain) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return seen_.count({needle, domain}) > 0;
+  }
+  std::size_t packets() const { return packets_; }
+
+ private:
+  void run() {
+    std::vector<char> buffer(70000);
+    while (!stop_) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 50) <= 0) continue;
+      const ssize_t n = ::recv(fd_, buffer.data(), buffer.size(), 0);
+      if (n <= 0) continue;
+      // Ethernet header (14 bytes on lo), IPv4 with its IHL, then UDP: destination port at +2.
+      const auto* bytes = reinterpret_cast<const unsigned char*>(buffer.data());
+      if (n < 14 + 20 + 8 || bytes[12] != 0x08 || bytes[13] != 0x00 || bytes[14 + 9] != IPPROTO_UDP) continue;
+      const std::size_t udp = 14 + 4 * static_cast<std::size_t>(bytes[14] & 0x0f);
+      if (static_cast<std::size_t>(n) < udp + 8) continue;
+      const int port = bytes[udp + 2] << 8 | bytes[udp + 3];
+      if (port < 7400) continue;
+      const int domain = (port - 7400) / 250;
+      ++packets_;
+      const std::string_view packet(buffer.data(), static_cast<std::size_t>(n));
+      for (const std::string& needle : needles_) {
+        if (packet.find(needle) != std::string_view::npos) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          seen_.insert({needle, domain});
+        }
+      }
+    }
+  }
+  std::vector<std::string> needles_;
+  int fd_ = -1;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::size_t> packets_{0};
+  std::thread thread_;
+  std::mutex mutex_;
+  std::set<std::pair<std::string, int>> seen_;
+};
 
 class Security : public ::testing::Test {
  protected:
@@ -149,6 +235,45 @@ TEST_F(Security, TheLauncherAndItsOwnProcessComponentsTalkSecurelyAndStayLocal) 
   EXPECT_EQ(read_file("/proc/net/igmp"), igmp_before);
   launcher.signal(SIGTERM);
   EXPECT_EQ(launcher.wait(20s), 0) << launcher.log();
+}
+
+TEST_F(Security, NeitherTheMapNorItsTopicNameIsReadableOnTheWire) {
+  // Over UDP only (semmap_udp_loopback), so every byte crosses the loopback interface. A plain pair
+  // on semmap/pick_slots and a secure pair on semmap/occupancy run side by side; each writer's
+  // robot_id is a marker. The plain pair's marker and topic name must show up in the capture (the
+  // sniffer works); the secure pair's (payload: data protection; topic name: discovery protection)
+  // must not.
+  const std::string plain_marker = "plainmarker" + std::to_string(getpid());
+  const std::string secret_marker = "secretmarker" + std::to_string(getpid());
+  LoopbackSniffer sniffer({plain_marker, secret_marker, "semmap/pick_slots", "semmap/occupancy"});
+  if (!sniffer.capturing()) GTEST_SKIP() << "cannot capture on lo (AF_PACKET needs CAP_NET_RAW)";
+  write_file(dir_ + "/udp_fleet.yaml",
+             "dds:\n  profile: semmap_udp_loopback\n  security: {dir: creds, identity: fleet}\n");
+  write_file(dir_ + "/udp_manager.yaml",
+             "dds:\n  profile: semmap_udp_loopback\n  security: {dir: creds, identity: manager}\n");
+  write_file(dir_ + "/udp_plain.yaml", "dds:\n  profile: semmap_udp_loopback\n");
+  auto with_topic = [](std::vector<std::string> args, const std::string& topic) {
+    args.insert(args.end(), {"--topic", topic});
+    return args;
+  };
+  const int secure_domain = unique_domain_id(), plain_domain = unique_domain_id();
+  LaunchedProcess secure_writer(with_topic(probe("udp_fleet.yaml", "write", secret_marker), "semmap/occupancy"),
+                                secure_domain, dir_ + "/w.log");
+  LaunchedProcess secure_reader(with_topic(probe("udp_manager.yaml", "read"), "semmap/occupancy"), secure_domain,
+                                dir_ + "/r.log");
+  LaunchedProcess plain_writer(with_topic(probe("udp_plain.yaml", "write", plain_marker), "semmap/pick_slots"),
+                               plain_domain, dir_ + "/pw.log");
+  LaunchedProcess plain_reader(with_topic(probe("udp_plain.yaml", "read"), "semmap/pick_slots"), plain_domain,
+                               dir_ + "/pr.log");
+  ASSERT_TRUE(eventually([&] { return received_robots(secure_reader.log()).count(secret_marker) > 0; }, 30s))
+      << secure_writer.log() << secure_reader.log();
+  ASSERT_TRUE(eventually([&] { return received_robots(plain_reader.log()).count(plain_marker) > 0; }, 30s))
+      << plain_writer.log() << plain_reader.log();
+  std::this_thread::sleep_for(1s);  // ~10 more grids of each writer on the wire
+  EXPECT_TRUE(sniffer.seen(plain_marker, plain_domain)) << sniffer.packets() << " packets captured";
+  EXPECT_TRUE(sniffer.seen("semmap/pick_slots", plain_domain)) << sniffer.packets() << " packets captured";
+  EXPECT_FALSE(sniffer.seen(secret_marker, secure_domain)) << "the secure writer's payload crossed lo in clear text";
+  EXPECT_FALSE(sniffer.seen("semmap/occupancy", secure_domain)) << "the secure topic's name crossed lo in clear text";
 }
 
 TEST_F(Security, AMissingFileIsNamedWithItsKey) {
