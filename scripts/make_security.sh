@@ -31,6 +31,13 @@ shift
 names=("$@")
 [ ${#names[@]} -eq 0 ] && names=(robot1 robot2 fleet manager:ro)
 
+for entry in "${names[@]}"; do
+  if ! [[ "$entry" =~ ^[A-Za-z0-9_.-]+(:ro)?$ ]]; then
+    echo "make_security: '$entry': expected NAME or NAME:ro with NAME of letters, digits, _ . -" >&2
+    exit 2
+  fi
+done
+
 mkdir -p "$out"
 umask 077  # private keys readable by their owner only
 
@@ -94,10 +101,6 @@ for entry in "${names[@]}"; do
   name=${entry%%:*}
   mode=rw
   [ "$entry" != "$name" ] && mode=${entry#*:}
-  if ! [[ "$name" =~ ^[A-Za-z0-9_.-]+$ ]] || { [ "$mode" != rw ] && [ "$mode" != ro ]; }; then
-    echo "make_security: '$entry': expected NAME or NAME:ro with NAME of letters, digits, _ . -" >&2
-    exit 2
-  fi
   dir=$out/$name
   mkdir -p "$dir"
   if [ ! -s "$dir/key.pem" ] || [ ! -s "$dir/cert.pem" ] ||

@@ -88,7 +88,9 @@ Participant::Participant(const DdsSettings& settings, const std::string& name) {
     const std::string security =
         settings.security.enabled()
             ? " and DDS Security (certificate " + settings.security.identity_certificate +
-                  "; Fast DDS's log above says which file or signature it rejected)"
+                  "; Fast DDS's log above may name the check that failed; when it names none, the "
+                  "permissions' subject_name is not the certificate's subject in RFC 2253 order, "
+                  "see docs/dds.md \"Security\")"
             : "";
     throw DdsError("cannot create a DDS participant on domain " + std::to_string(domain_id_) + " with profile " +
                    settings.participant_profile + security);
