@@ -69,7 +69,7 @@ TEST_F(LaunchConfigTest, EachErrorNamesItsKey) {
   EXPECT_EQ(error_of("dds: {domain_id: 300}\n" + one_player), ":1: dds.domain_id: must be in [0, 232] (got 300)");
   EXPECT_EQ(error_of("dds: {profile: default}\n" + one_player).substr(0, 24), ":1: dds.profile: unknown");
   EXPECT_EQ(error_of("dds: {domian_id: 3}\n" + one_player),
-            ":1: dds.domian_id: unknown key (expected one of: domain_id interfaces peers profile profiles_file)");
+            ":1: dds.domian_id: unknown key (expected one of: domain_id interfaces peers profile profiles_file security)");
   EXPECT_EQ(error_of("launch: {run_until_done: [r1/recorder]}\n" + one_player),
             ":1: launch.run_until_done: 'r1/recorder' is not a component of this config (robot/name)");
   EXPECT_EQ(error_of("launch: {restart: {max_restarts: -1}}\n" + one_player),
