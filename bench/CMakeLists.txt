@@ -91,3 +91,9 @@ semmap_target_defaults(places_bench)
 add_executable(fleet_wire_bench fleet_wire_bench.cpp)
 target_link_libraries(fleet_wire_bench PRIVATE semmap::runtime CLI11::CLI11)
 semmap_target_defaults(fleet_wire_bench)
+
+# DDS Security's cost on a map message: OccupancyGrid round trips with and without the builtin plugins.
+add_executable(security_bench security_bench.cpp)
+target_link_libraries(security_bench PRIVATE semmap::runtime)
+target_compile_definitions(security_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+semmap_target_defaults(security_bench)
