@@ -86,3 +86,9 @@ semmap_target_defaults(flow_bench)
 add_executable(places_bench places_bench.cpp)
 target_link_libraries(places_bench PRIVATE semmap::places)
 semmap_target_defaults(places_bench)
+
+# Inter-robot alignment of two simulated robots mapped from their own starts (no common frame).
+add_executable(fleet_align_bench fleet_align_bench.cpp)
+target_link_libraries(fleet_align_bench PRIVATE semmap::fleet_align semmap::mapping semmap::sim)
+target_compile_definitions(fleet_align_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+semmap_target_defaults(fleet_align_bench)

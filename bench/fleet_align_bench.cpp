@@ -1,0 +1,220 @@
+// Inter-robot alignment (components/fleet_align) on two simulated robots that do not share a frame,
+// printed as markdown.
+//
+// Two robots drive the world's route, robot 1 forwards and robot 2 backwards (people walking, VLP-16
+// scans at --azimuth deg). Each is mapped by the OfflineMapper (lidar odometry with its own wheel
+// odometry as the prior, keyframe graph with loop closure) from its own start: its wheel odometry is
+// re-based to the identity at its first scan, so each map frame is that robot's start pose and
+// neither knows the other's. Then FleetAligner aligns robot 2 to robot 1 with both pose graphs.
+//
+// Printed: the recovered T_1_2 against the truth (translation m, yaw deg), before (the cluster mean)
+// and after the joint optimisation; the report's counts; the ATE of both robots' keyframes in robot
+// 1's frame against the truth in that frame (no fitting: an alignment error shows in full), beside
+// each robot's own map placed by the true frame (what a perfect alignment of the unchanged maps
+// would give); the time of matching and of the joint optimisation.
+//
+// Options: --world NAME (config/worlds, default coop_like), --duration S (per robot; 0 = the whole
+// route, the default), --azimuth DEG (default 0.4), --control WORLD (also align robot 1 to robot 2
+// of another world: must not align).
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "semmap/fleet_align/fleet_aligner.hpp"
+#include "semmap/mapping/offline_mapper.hpp"
+#include "semmap/sim/ground_truth.hpp"
+#include "semmap/sim/simulation.hpp"
+#include "semmap/sim/world.hpp"
+
+namespace {
+
+using namespace semmap;
+using Clock = std::chrono::steady_clock;
+constexpr double kDeg = M_PI / 180.0;
+
+double s_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct MappedRobot {
+  mapping::MappingResult result;
+  Trajectory truth;  // T_world_sensor per scan
+  double path_m = 0.0;
+  double seconds = 0.0;
+};
+
+// Simulates the robots of one world and maps each from its own start, scan by scan (the scans are
+// not kept: two whole routes would not fit in memory).
+std::vector<MappedRobot> simulate_and_map(const std::string& world_name, int robots, int first_robot, double duration_s,
+                                          double azimuth_deg) {
+  const sim::BuiltWorld world =
+      sim::build_world(sim::read_world(std::string(SEMMAP_SOURCE_DIR) + "/config/worlds/" + world_name + ".yaml"));
+  sim::SimulationOptions options;
+  options.duration_s = duration_s;
+  options.lidar.azimuth_step_deg = azimuth_deg;
+  options.robots = robots;
+  options.first_robot = first_robot;
+  sim::Simulation simulation(world, options);
+  std::vector<mapping::OfflineMapper> mappers;
+  for (int k = 0; k < robots; ++k) mappers.emplace_back(mapping::MappingOptions{});
+  std::vector<MappedRobot> out(static_cast<std::size_t>(robots));
+  std::vector<Eigen::Isometry3d> T_start_odom(static_cast<std::size_t>(robots));
+  const auto t0 = Clock::now();
+  for (std::size_t i = 0; i < simulation.step_count(); ++i) {
+    std::vector<sim::RobotFrame> frames = simulation.step(i);
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      sim::RobotFrame& f = frames[k];
+      if (i == 0) T_start_odom[k] = f.T_odom_sensor.inverse();
+      MappedRobot& robot = out[k];
+      if (!robot.truth.empty()) robot.path_m += (f.T_map_sensor.translation() - robot.truth.back().T_frame_body.translation()).norm();
+      robot.truth.push_back({f.stamp_ns, f.T_map_sensor});
+      f.scan.stamp_ns = f.stamp_ns;
+      const auto tm = Clock::now();
+      mappers[k].add({std::move(f.scan), T_start_odom[k] * f.T_odom_sensor});
+      robot.seconds += s_since(tm);
+    }
+    if ((i + 1) % 1000 == 0) std::fprintf(stderr, "  %s: %zu / %zu steps\n", world_name.c_str(), i + 1, simulation.step_count());
+  }
+  for (int k = 0; k < robots; ++k) {
+    const auto tm = Clock::now();
+    out[static_cast<std::size_t>(k)].result = mappers[static_cast<std::size_t>(k)].finish();
+    out[static_cast<std::size_t>(k)].seconds += s_since(tm);
+  }
+  std::fprintf(stderr, "simulated and mapped %s: %zu steps, %.1f s\n", world_name.c_str(), simulation.step_count(), s_since(t0));
+  return out;
+}
+
+void add_robot(fleet_align::FleetAligner& aligner, const std::string& id, const mapping::MappingResult& r) {
+  for (std::size_t k = 0; k < r.keyframe_poses.size(); ++k) {
+    fleet_align::AlignmentKeyframe kf;
+    kf.id = k;
+    kf.stamp_ns = r.keyframe_poses[k].stamp_ns;
+    kf.T_map_sensor = r.keyframe_poses[k].T_frame_body;
+    kf.cloud = r.keyframe_clouds[k];
+    aligner.add_keyframe(id, std::move(kf));
+  }
+  aligner.set_pose_graph(id, r.graph);
+}
+
+const Eigen::Isometry3d* truth_at(const Trajectory& truth, std::int64_t stamp_ns) {
+  for (const auto& p : truth) {
+    if (p.stamp_ns == stamp_ns) return &p.T_frame_body;
+  }
+  return nullptr;
+}
+
+// RMS and max of |T_1_world * truth - estimate| over the keyframes (positions, no fitting).
+struct Ate {
+  double rms_m = 0.0, max_m = 0.0;
+};
+Ate ate_in_frame(const std::vector<Eigen::Isometry3d>& T_1_keyframes, const Trajectory& keyframes,
+                 const Trajectory& truth, const Eigen::Isometry3d& T_1_world) {
+  Ate a;
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < keyframes.size(); ++k) {
+    const Eigen::Isometry3d* T = truth_at(truth, keyframes[k].stamp_ns);
+    if (!T) continue;
+    const double e = ((T_1_world * *T).translation() - T_1_keyframes[k].translation()).norm();
+    sum += e * e;
+    a.max_m = std::max(a.max_m, e);
+    ++n;
+  }
+  a.rms_m = n ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
+  return a;
+}
+
+std::vector<Eigen::Isometry3d> placed(const Trajectory& keyframes, const Eigen::Isometry3d& T_1_own) {
+  std::vector<Eigen::Isometry3d> out;
+  for (const auto& p : keyframes) out.push_back(T_1_own * p.T_frame_body);
+  return out;
+}
+
+void print_report(const fleet_align::AlignmentReport& r) {
+  std::printf("- status: **%s**; %s\n", fleet_align::to_string(r.status), r.reason.c_str());
+  std::printf("- keyframes %zu and %zu; match %.1f s, joint optimisation %.2f s (%s)\n", r.keyframes_a, r.keyframes_b,
+              r.match_ms / 1000.0, r.optimize_ms / 1000.0, r.optimizer_message.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string world = "coop_like";
+  std::string control;
+  double duration_s = 0.0, azimuth_deg = 0.4;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (arg == "--world" && has_value) world = argv[++i];
+    else if (arg == "--control" && has_value) control = argv[++i];
+    else if (arg == "--duration" && has_value) duration_s = std::atof(argv[++i]);
+    else if (arg == "--azimuth" && has_value) azimuth_deg = std::atof(argv[++i]);
+    else {
+      std::fprintf(stderr, "usage: fleet_align_bench [--world NAME] [--duration S] [--azimuth DEG] [--control WORLD]\n");
+      return 2;
+    }
+  }
+  const std::vector<MappedRobot> robots = simulate_and_map(world, 2, 0, duration_s, azimuth_deg);
+  const MappedRobot& r1 = robots[0];
+  const MappedRobot& r2 = robots[1];
+  // Each map frame is its robot's first pose; robot 1's is the fleet frame.
+  const Eigen::Isometry3d T_world_1 = r1.truth.front().T_frame_body;
+  const Eigen::Isometry3d T_world_2 = r2.truth.front().T_frame_body;
+  const Eigen::Isometry3d T_1_2_true = T_world_1.inverse() * T_world_2;
+
+  const fleet_align::FleetAlignOptions options;
+  fleet_align::FleetAligner aligner(options);
+  add_robot(aligner, "robot1", r1.result);
+  add_robot(aligner, "robot2", r2.result);
+  const auto t0 = Clock::now();
+  const fleet_align::AlignmentOutcome outcome = aligner.align("robot1", "robot2");
+  const double align_s = s_since(t0);
+
+  std::printf("### %s, two robots (forwards / backwards), %s, azimuth step %.2f deg\n\n", world.c_str(),
+              duration_s > 0 ? (std::to_string(static_cast<int>(duration_s)) + " s each").c_str() : "whole route",
+              azimuth_deg);
+  std::printf("| robot | path | keyframes | own loop closures | mapping time |\n|---|---|---|---|---|\n");
+  for (int k = 0; k < 2; ++k) {
+    const MappedRobot& r = robots[static_cast<std::size_t>(k)];
+    std::printf("| robot%d | %.0f m | %zu | %zu | %.1f s |\n", k + 1, r.path_m, r.result.keyframe_poses.size(),
+                r.result.loop_closures, r.seconds);
+  }
+  std::printf("\nTrue T_1_2: (%.2f, %.2f, %.2f) m, yaw %.2f deg\n\n", T_1_2_true.translation().x(),
+              T_1_2_true.translation().y(), T_1_2_true.translation().z(), fleet_align::yaw_of(T_1_2_true) / kDeg);
+  print_report(outcome.report);
+  std::printf("- alignment call, wall clock: %.1f s\n\n", align_s);
+  if (outcome.alignment) {
+    const auto& a = *outcome.alignment;
+    const Eigen::Isometry3d e_cluster = T_1_2_true.inverse() * a.T_fleet_robot_cluster;
+    const Eigen::Isometry3d e_joint = T_1_2_true.inverse() * a.T_fleet_robot;
+    std::printf("| T_1_2 | translation error | yaw error |\n|---|---|---|\n");
+    std::printf("| cluster mean (before the joint optimisation) | %.3f m | %.3f deg |\n", e_cluster.translation().norm(),
+                std::abs(fleet_align::yaw_of(e_cluster)) / kDeg);
+    std::printf("| joint optimisation (%zu inter-robot edges) | %.3f m | %.3f deg |\n\n", a.inter_robot_edges,
+                e_joint.translation().norm(), std::abs(fleet_align::yaw_of(e_joint)) / kDeg);
+    const Eigen::Isometry3d T_1_world = T_world_1.inverse();
+    const Ate own1 = ate_in_frame(placed(r1.result.keyframe_poses, Eigen::Isometry3d::Identity()), r1.result.keyframe_poses, r1.truth, T_1_world);
+    const Ate own2 = ate_in_frame(placed(r2.result.keyframe_poses, T_1_2_true), r2.result.keyframe_poses, r2.truth, T_1_world);
+    const Ate j1 = ate_in_frame(a.T_fleet_keyframes_reference, r1.result.keyframe_poses, r1.truth, T_1_world);
+    const Ate j2 = ate_in_frame(a.T_fleet_keyframes_robot, r2.result.keyframe_poses, r2.truth, T_1_world);
+    std::printf("| keyframes in robot 1's frame vs truth (no fit) | robot1 RMS / max | robot2 RMS / max |\n|---|---|---|\n");
+    std::printf("| own maps, robot 2 placed by the true T_1_2 | %.3f / %.3f m | %.3f / %.3f m |\n", own1.rms_m, own1.max_m,
+                own2.rms_m, own2.max_m);
+    std::printf("| joint map | %.3f / %.3f m | %.3f / %.3f m |\n\n", j1.rms_m, j1.max_m, j2.rms_m, j2.max_m);
+  }
+  if (!control.empty()) {
+    // Robot 2 of another world against robot 1 of this one: there is no frame to find.
+    const std::vector<MappedRobot> other = simulate_and_map(control, 1, 1, duration_s, azimuth_deg);
+    add_robot(aligner, "other", other[0].result);
+    const auto tc = Clock::now();
+    const fleet_align::AlignmentOutcome none = aligner.align("robot1", "other");
+    std::printf("Control: robot 2 of %s (%zu keyframes) against robot 1 of %s, %.1f s:\n\n", control.c_str(),
+                other[0].result.keyframe_poses.size(), world.c_str(), s_since(tc));
+    print_report(none.report);
+    std::printf("\n");
+  }
+  return 0;
+}
