@@ -3,9 +3,10 @@
 //
 // Two robots drive the world's route, robot 1 forwards and robot 2 backwards (people walking, VLP-16
 // scans at --azimuth deg). Each is mapped by the OfflineMapper (lidar odometry with its own wheel
-// odometry as the prior, keyframe graph with loop closure) from its own start: its wheel odometry is
-// re-based to the identity at its first scan, so each map frame is that robot's start pose and
-// neither knows the other's. Then FleetAligner aligns robot 2 to robot 1 with both pose graphs.
+// odometry as the prior, keyframe graph with loop closure) from its own start: the lidar odometry's
+// frame is the robot's first pose (its wheel odometry is re-based to the identity there too), so
+// neither map knows the other's frame; robot 2's is also turned by --yaw2. Then FleetAligner aligns
+// robot 2 to robot 1 with both pose graphs.
 //
 // Printed: the recovered T_1_2 against the truth (translation m, yaw deg), before (the cluster mean)
 // and after the joint optimisation; the report's counts; the ATE of both robots' keyframes in robot
@@ -13,18 +14,22 @@
 // each robot's own map placed by the true frame (what a perfect alignment of the unchanged maps
 // would give); the time of matching and of the joint optimisation.
 //
-// Options: --world NAME (config/worlds, default coop_like), --duration S (per robot; 0 = the whole
+// Options: --yaw2 DEG (robot 2's map frame turned by this about its start, default 30), --world NAME (config/worlds, default coop_like), --duration S (per robot; 0 = the whole
 // route, the default), --azimuth DEG (default 0.4), --control WORLD (also align robot 1 to robot 2
-// of another world: must not align).
+// of another world: must not align), --cache DIR (keep the mapped robots there and reuse them).
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "semmap/core/pcd.hpp"
+#include "semmap/core/tum.hpp"
 #include "semmap/fleet_align/fleet_aligner.hpp"
 #include "semmap/mapping/offline_mapper.hpp"
 #include "semmap/sim/ground_truth.hpp"
@@ -87,6 +92,52 @@ std::vector<MappedRobot> simulate_and_map(const std::string& world_name, int rob
   return out;
 }
 
+// --cache DIR: the mapped robots are written once and read back on later runs with the same
+// arguments, so the alignment can be re-run without simulating and mapping again.
+void save_robot(const std::filesystem::path& dir, const MappedRobot& r) {
+  std::filesystem::create_directories(dir);
+  write_tum((dir / "keyframes.tum").string(), r.result.keyframe_poses);
+  write_tum((dir / "truth.tum").string(), r.truth);
+  write_g2o((dir / "graph.g2o").string(), r.result.graph);
+  for (std::size_t k = 0; k < r.result.keyframe_clouds.size(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "kf_%05zu.pcd", k);
+    write_pcd((dir / name).string(), r.result.keyframe_clouds[k]);
+  }
+  std::ofstream((dir / "meta.txt").string()) << r.path_m << " " << r.seconds << " " << r.result.loop_closures << "\n";
+}
+
+MappedRobot load_robot(const std::filesystem::path& dir) {
+  MappedRobot r;
+  r.result.keyframe_poses = read_tum((dir / "keyframes.tum").string());
+  r.truth = read_tum((dir / "truth.tum").string());
+  r.result.graph = read_g2o((dir / "graph.g2o").string());
+  for (std::size_t k = 0; k < r.result.keyframe_poses.size(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "kf_%05zu.pcd", k);
+    r.result.keyframe_clouds.push_back(read_pcd((dir / name).string()));
+  }
+  std::ifstream((dir / "meta.txt").string()) >> r.path_m >> r.seconds >> r.result.loop_closures;
+  return r;
+}
+
+std::vector<MappedRobot> cached_robots(const std::string& cache, const std::string& key, const std::string& world_name,
+                                       int robots, int first_robot, double duration_s, double azimuth_deg) {
+  const std::filesystem::path dir = std::filesystem::path(cache) / key;
+  std::vector<MappedRobot> out;
+  if (!cache.empty() && std::filesystem::exists(dir / "done")) {
+    for (int k = 0; k < robots; ++k) out.push_back(load_robot(dir / ("robot" + std::to_string(k))));
+    std::fprintf(stderr, "read %s from %s\n", key.c_str(), dir.c_str());
+    return out;
+  }
+  out = simulate_and_map(world_name, robots, first_robot, duration_s, azimuth_deg);
+  if (!cache.empty()) {
+    for (int k = 0; k < robots; ++k) save_robot(dir / ("robot" + std::to_string(k)), out[static_cast<std::size_t>(k)]);
+    std::ofstream((dir / "done").string()) << "ok\n";
+  }
+  return out;
+}
+
 void add_robot(fleet_align::FleetAligner& aligner, const std::string& id, const mapping::MappingResult& r) {
   for (std::size_t k = 0; k < r.keyframe_poses.size(); ++k) {
     fleet_align::AlignmentKeyframe kf;
@@ -133,36 +184,55 @@ std::vector<Eigen::Isometry3d> placed(const Trajectory& keyframes, const Eigen::
   return out;
 }
 
-void print_report(const fleet_align::AlignmentReport& r) {
+void print_report(const fleet_align::AlignmentReport& r, const std::optional<Eigen::Isometry3d>& T_a_b_true) {
   std::printf("- status: **%s**; %s\n", fleet_align::to_string(r.status), r.reason.c_str());
   std::printf("- keyframes %zu and %zu; match %.1f s, joint optimisation %.2f s (%s)\n", r.keyframes_a, r.keyframes_b,
               r.match_ms / 1000.0, r.optimize_ms / 1000.0, r.optimizer_message.c_str());
+  if (!T_a_b_true) return;
+  std::printf("\n| strongest frame clusters | matches | distinct places | off the truth |\n|---|---|---|---|\n");
+  for (const auto& c : r.strongest_clusters) {
+    const Eigen::Isometry3d e = T_a_b_true->inverse() * c.T_a_b;
+    std::printf("| (%.2f, %.2f) m, %.2f deg | %zu | %zu | %.2f m, %.2f deg |\n", c.T_a_b.translation().x(),
+                c.T_a_b.translation().y(), fleet_align::yaw_of(c.T_a_b) / kDeg, c.matches, c.places,
+                e.translation().norm(), std::abs(fleet_align::yaw_of(e)) / kDeg);
+  }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string world = "coop_like";
-  std::string control;
-  double duration_s = 0.0, azimuth_deg = 0.4;
+  std::string control, cache;
+  double duration_s = 0.0, azimuth_deg = 0.4, yaw2_deg = 30.0;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const bool has_value = i + 1 < argc;
     if (arg == "--world" && has_value) world = argv[++i];
     else if (arg == "--control" && has_value) control = argv[++i];
+    else if (arg == "--cache" && has_value) cache = argv[++i];
+    else if (arg == "--yaw2" && has_value) yaw2_deg = std::atof(argv[++i]);
     else if (arg == "--duration" && has_value) duration_s = std::atof(argv[++i]);
     else if (arg == "--azimuth" && has_value) azimuth_deg = std::atof(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: fleet_align_bench [--world NAME] [--duration S] [--azimuth DEG] [--control WORLD]\n");
+      std::fprintf(stderr, "usage: fleet_align_bench [--world NAME] [--duration S] [--azimuth DEG] [--control WORLD] [--cache DIR] [--yaw2 DEG]\n");
       return 2;
     }
   }
-  const std::vector<MappedRobot> robots = simulate_and_map(world, 2, 0, duration_s, azimuth_deg);
+  char key[160];
+  std::snprintf(key, sizeof(key), "%s_%g_%g", world.c_str(), duration_s, azimuth_deg);
+  const std::vector<MappedRobot> robots = cached_robots(cache, key, world, 2, 0, duration_s, azimuth_deg);
   const MappedRobot& r1 = robots[0];
-  const MappedRobot& r2 = robots[1];
-  // Each map frame is its robot's first pose; robot 1's is the fleet frame.
+  MappedRobot r2 = robots[1];
+  // The lidar odometry's frame is its robot's first pose, and on coop_like both robots start heading
+  // east, so the unknown would be a pure shift. Robot 2's map (keyframe poses and graph) is therefore
+  // re-expressed in a frame turned by --yaw2 about its origin: a rigid change of frame of the same
+  // map, which is exactly the unknown the aligner has to find.
+  const Eigen::Isometry3d T_2_start = Eigen::Isometry3d(Eigen::AngleAxisd(yaw2_deg * kDeg, Eigen::Vector3d::UnitZ()));
+  for (auto& p : r2.result.keyframe_poses) p.T_frame_body = T_2_start * p.T_frame_body;
+  for (auto& v : r2.result.graph.vertices) v.T_world_vertex = T_2_start * v.T_world_vertex;
+  // Each map frame is its robot's first pose (robot 2's turned); robot 1's is the fleet frame.
   const Eigen::Isometry3d T_world_1 = r1.truth.front().T_frame_body;
-  const Eigen::Isometry3d T_world_2 = r2.truth.front().T_frame_body;
+  const Eigen::Isometry3d T_world_2 = r2.truth.front().T_frame_body * T_2_start.inverse();
   const Eigen::Isometry3d T_1_2_true = T_world_1.inverse() * T_world_2;
 
   const fleet_align::FleetAlignOptions options;
@@ -173,9 +243,9 @@ int main(int argc, char** argv) {
   const fleet_align::AlignmentOutcome outcome = aligner.align("robot1", "robot2");
   const double align_s = s_since(t0);
 
-  std::printf("### %s, two robots (forwards / backwards), %s, azimuth step %.2f deg\n\n", world.c_str(),
-              duration_s > 0 ? (std::to_string(static_cast<int>(duration_s)) + " s each").c_str() : "whole route",
-              azimuth_deg);
+  std::printf("### %s, two robots (forwards / backwards), %s, azimuth step %.2f deg, robot 2's frame turned %.0f deg\n\n",
+              world.c_str(), duration_s > 0 ? (std::to_string(static_cast<int>(duration_s)) + " s each").c_str() : "whole route",
+              azimuth_deg, yaw2_deg);
   std::printf("| robot | path | keyframes | own loop closures | mapping time |\n|---|---|---|---|---|\n");
   for (int k = 0; k < 2; ++k) {
     const MappedRobot& r = robots[static_cast<std::size_t>(k)];
@@ -184,7 +254,7 @@ int main(int argc, char** argv) {
   }
   std::printf("\nTrue T_1_2: (%.2f, %.2f, %.2f) m, yaw %.2f deg\n\n", T_1_2_true.translation().x(),
               T_1_2_true.translation().y(), T_1_2_true.translation().z(), fleet_align::yaw_of(T_1_2_true) / kDeg);
-  print_report(outcome.report);
+  print_report(outcome.report, T_1_2_true);
   std::printf("- alignment call, wall clock: %.1f s\n\n", align_s);
   if (outcome.alignment) {
     const auto& a = *outcome.alignment;
@@ -207,13 +277,14 @@ int main(int argc, char** argv) {
   }
   if (!control.empty()) {
     // Robot 2 of another world against robot 1 of this one: there is no frame to find.
-    const std::vector<MappedRobot> other = simulate_and_map(control, 1, 1, duration_s, azimuth_deg);
+    std::snprintf(key, sizeof(key), "%s_robot2_%g_%g", control.c_str(), duration_s, azimuth_deg);
+    const std::vector<MappedRobot> other = cached_robots(cache, key, control, 1, 1, duration_s, azimuth_deg);
     add_robot(aligner, "other", other[0].result);
     const auto tc = Clock::now();
     const fleet_align::AlignmentOutcome none = aligner.align("robot1", "other");
     std::printf("Control: robot 2 of %s (%zu keyframes) against robot 1 of %s, %.1f s:\n\n", control.c_str(),
                 other[0].result.keyframe_poses.size(), world.c_str(), s_since(tc));
-    print_report(none.report);
+    print_report(none.report, std::nullopt);
     std::printf("\n");
   }
   return 0;

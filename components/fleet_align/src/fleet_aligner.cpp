@@ -214,6 +214,9 @@ AlignmentOutcome FleetAligner::align(const std::string& reference_id, const std:
   // 3. The frame many distinct places agree on.
   const std::vector<HypothesisCluster> clusters = cluster_hypotheses(frames, options_.cluster);
   report.clusters = clusters.size();
+  for (std::size_t c = 0; c < std::min<std::size_t>(5, clusters.size()); ++c) {
+    report.strongest_clusters.push_back({clusters[c].T_a_b, clusters[c].members.size(), clusters[c].distinct_places});
+  }
   std::ostringstream counts;
   counts << report.registrations << " pairs registered, " << report.accepted << " accepted";
   if (clusters.empty()) {
@@ -226,7 +229,8 @@ AlignmentOutcome FleetAligner::align(const std::string& reference_id, const std:
   const HypothesisCluster& best = clusters.front();
   report.best_cluster_matches = best.members.size();
   report.best_cluster_places = best.distinct_places;
-  report.runner_up_places = clusters.size() > 1 ? clusters[1].distinct_places : 0;
+  const HypothesisCluster* rival = rival_cluster(clusters, options_.cluster);
+  report.runner_up_places = rival ? rival->distinct_places : 0;
   counts << ", " << clusters.size() << " frame clusters; the best has " << best.members.size() << " matches at "
          << best.distinct_places << " distinct places, the runner-up " << report.runner_up_places;
   report.match_ms = ms_since(start);

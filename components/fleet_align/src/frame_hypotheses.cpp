@@ -84,4 +84,14 @@ std::vector<HypothesisCluster> cluster_hypotheses(const std::vector<FrameHypothe
   return clusters;
 }
 
+const HypothesisCluster* rival_cluster(const std::vector<HypothesisCluster>& clusters, const ClusterOptions& options) {
+  for (std::size_t c = 1; c < clusters.size(); ++c) {
+    const Eigen::Isometry3d d = clusters.front().T_a_b.inverse() * clusters[c].T_a_b;
+    const bool same_frame = d.translation().norm() <= 2.0 * options.translation_tolerance_m &&
+                            std::abs(yaw_of(d)) <= 2.0 * options.yaw_tolerance_rad;
+    if (!same_frame) return &clusters[c];
+  }
+  return nullptr;
+}
+
 }  // namespace semmap::fleet_align

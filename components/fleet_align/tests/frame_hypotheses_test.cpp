@@ -49,6 +49,25 @@ TEST(ClusterHypotheses, YawIsComparedAcrossTheAngleWrap) {
   EXPECT_NEAR(std::abs(yaw_of(clusters[0].T_a_b)), M_PI, 1e-9);
 }
 
+// Drift splits the right frame into two clusters 1.2 m apart (beyond the 0.8 m tolerance, within
+// twice it); a frame one aisle (5 m) over is the rival.
+TEST(RivalCluster, SkipsTheSameFrameSplitByDriftAndFindsAnotherFrame) {
+  const Eigen::Isometry3d truth = level(10, -4, 0.7);
+  std::vector<FrameHypothesis> h;
+  for (int i = 0; i < 4; ++i) h.push_back(at(truth, 10.0 * i));
+  for (int i = 0; i < 3; ++i) h.push_back(at(truth * level(1.2, 0, 0), 100.0 + 10.0 * i));
+  for (int i = 0; i < 2; ++i) h.push_back(at(truth * level(0, 5, 0), 200.0 + 10.0 * i));
+  const auto clusters = cluster_hypotheses(h, ClusterOptions{});
+  ASSERT_EQ(clusters.size(), 3u);
+  const HypothesisCluster* rival = rival_cluster(clusters, ClusterOptions{});
+  ASSERT_NE(rival, nullptr);
+  EXPECT_EQ(rival->distinct_places, 2u);
+  EXPECT_NEAR((truth.inverse() * rival->T_a_b).translation().y(), 5.0, 1e-9);
+  // Only the split frame: no rival.
+  h.resize(7);
+  EXPECT_EQ(rival_cluster(cluster_hypotheses(h, ClusterOptions{}), ClusterOptions{}), nullptr);
+}
+
 TEST(ClusterHypotheses, EmptyInputGivesNoCluster) { EXPECT_TRUE(cluster_hypotheses({}, ClusterOptions{}).empty()); }
 
 TEST(ClusterOptions, DefaultsAreValidAndBadValuesAreNamed) {

@@ -50,7 +50,8 @@ struct FleetAlignOptions {
   ClusterOptions cluster;
   int min_consistent_matches = 3;             // distinct places that must agree on T_a_b (count)
   // The runner-up cluster's distinct places must be below this share of the best's (unitless):
-  // two frames almost equally supported means the hall repeats and neither is trusted.
+  // two frames almost equally supported means the hall repeats and neither is trusted. Clusters
+  // within twice the cluster tolerances of the best are the same frame split by drift, no rival.
   double max_ambiguity_ratio = 0.5;
   double sigma_min_translation_m = 0.05;      // m, floors on inter-robot edges (the loop closures')
   double sigma_min_rotation_rad = 0.005;      // rad
@@ -102,6 +103,13 @@ struct PairRegistration {
   std::string reason;            // "accepted", or why not
 };
 
+// One frame cluster, as the report lists the strongest.
+struct ClusterSummary {
+  Eigen::Isometry3d T_a_b = Eigen::Isometry3d::Identity();
+  std::size_t matches = 0;
+  std::size_t places = 0;
+};
+
 struct AlignmentReport {
   AlignmentStatus status = AlignmentStatus::kTooFewKeyframes;
   std::string reason;                 // a sentence with the counts
@@ -111,7 +119,8 @@ struct AlignmentReport {
   std::size_t clusters = 0;
   std::size_t best_cluster_matches = 0;
   std::size_t best_cluster_places = 0;
-  std::size_t runner_up_places = 0;
+  std::size_t runner_up_places = 0;   // of the strongest cluster that is another frame
+  std::vector<ClusterSummary> strongest_clusters;  // up to 5, strongest first
   std::vector<PairRegistration> pairs;
   double match_ms = 0.0;              // descriptors, registrations, clustering
   double optimize_ms = 0.0;

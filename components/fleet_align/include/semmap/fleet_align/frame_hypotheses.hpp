@@ -42,6 +42,10 @@ struct HypothesisCluster {
 std::vector<HypothesisCluster> cluster_hypotheses(const std::vector<FrameHypothesis>& hypotheses,
                                                   const ClusterOptions& options);
 
+// The strongest cluster after clusters[0] that is another frame: one within twice the tolerances of
+// clusters[0] is the same frame split by map drift, no rival. nullptr when there is none.
+const HypothesisCluster* rival_cluster(const std::vector<HypothesisCluster>& clusters, const ClusterOptions& options);
+
 double yaw_of(const Eigen::Isometry3d& T);
 // The level part of T: its yaw about z and its translation.
 Eigen::Isometry3d levelled(const Eigen::Isometry3d& T);
