@@ -16,7 +16,7 @@
 //
 // Options: --yaw2 DEG (robot 2's map frame turned by this about its start, default 30), --world NAME (config/worlds, default coop_like), --duration S (per robot; 0 = the whole
 // route, the default), --azimuth DEG (default 0.4), --control WORLD (also align robot 1 to robot 2
-// of another world: must not align), --cache DIR (keep the mapped robots there and reuse them).
+// of another world: must not align), --min-overlap F (the option, default its default), --cache DIR (keep the mapped robots there and reuse them).
 
 #include <chrono>
 #include <cmath>
@@ -184,6 +184,37 @@ std::vector<Eigen::Isometry3d> placed(const Trajectory& keyframes, const Eigen::
   return out;
 }
 
+// Accepted pairs split by whether their frame hypothesis is the true frame (within the cluster
+// tolerances): do overlap or score tell a right match from a slid one?
+void print_pair_classes(const fleet_align::AlignmentReport& r, const mapping::MappingResult& a,
+                        const mapping::MappingResult& b, const Eigen::Isometry3d& T_a_b_true,
+                        const fleet_align::ClusterOptions& tolerance) {
+  struct Stats {
+    std::size_t n = 0;
+    double overlap_min = 1.0, overlap_sum = 0.0, overlap_max = 0.0, score_sum = 0.0;
+  } right, slid;
+  for (const auto& p : r.pairs) {
+    if (!p.accepted) continue;
+    const Eigen::Isometry3d T = a.keyframe_poses[p.keyframe_a].T_frame_body * p.T_a_b *
+                                b.keyframe_poses[p.keyframe_b].T_frame_body.inverse();
+    const Eigen::Isometry3d e = T_a_b_true.inverse() * T;
+    const bool ok = e.translation().norm() <= tolerance.translation_tolerance_m &&
+                    std::abs(fleet_align::yaw_of(e)) <= tolerance.yaw_tolerance_rad;
+    Stats& s = ok ? right : slid;
+    ++s.n;
+    s.overlap_min = std::min(s.overlap_min, p.overlap);
+    s.overlap_max = std::max(s.overlap_max, p.overlap);
+    s.overlap_sum += p.overlap;
+    s.score_sum += p.score;
+  }
+  std::printf("\n| accepted pairs | count | overlap min / mean / max | mean D2D score |\n|---|---|---|---|\n");
+  for (const auto& [name, s] : {std::pair<const char*, Stats>{"true frame", right}, {"another frame", slid}}) {
+    if (s.n == 0) continue;
+    std::printf("| %s | %zu | %.2f / %.2f / %.2f | %.0f |\n", name, s.n, s.overlap_min,
+                s.overlap_sum / static_cast<double>(s.n), s.overlap_max, s.score_sum / static_cast<double>(s.n));
+  }
+}
+
 void print_report(const fleet_align::AlignmentReport& r, const std::optional<Eigen::Isometry3d>& T_a_b_true) {
   std::printf("- status: **%s**; %s\n", fleet_align::to_string(r.status), r.reason.c_str());
   std::printf("- keyframes %zu and %zu; match %.1f s, joint optimisation %.2f s (%s)\n", r.keyframes_a, r.keyframes_b,
@@ -203,7 +234,7 @@ void print_report(const fleet_align::AlignmentReport& r, const std::optional<Eig
 int main(int argc, char** argv) {
   std::string world = "coop_like";
   std::string control, cache;
-  double duration_s = 0.0, azimuth_deg = 0.4, yaw2_deg = 30.0;
+  double duration_s = 0.0, azimuth_deg = 0.4, yaw2_deg = 30.0, min_overlap = -1.0;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const bool has_value = i + 1 < argc;
@@ -211,10 +242,11 @@ int main(int argc, char** argv) {
     else if (arg == "--control" && has_value) control = argv[++i];
     else if (arg == "--cache" && has_value) cache = argv[++i];
     else if (arg == "--yaw2" && has_value) yaw2_deg = std::atof(argv[++i]);
+    else if (arg == "--min-overlap" && has_value) min_overlap = std::atof(argv[++i]);
     else if (arg == "--duration" && has_value) duration_s = std::atof(argv[++i]);
     else if (arg == "--azimuth" && has_value) azimuth_deg = std::atof(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: fleet_align_bench [--world NAME] [--duration S] [--azimuth DEG] [--control WORLD] [--cache DIR] [--yaw2 DEG]\n");
+      std::fprintf(stderr, "usage: fleet_align_bench [--world NAME] [--duration S] [--azimuth DEG] [--control WORLD] [--cache DIR] [--yaw2 DEG] [--min-overlap F]\n");
       return 2;
     }
   }
@@ -235,7 +267,8 @@ int main(int argc, char** argv) {
   const Eigen::Isometry3d T_world_2 = r2.truth.front().T_frame_body * T_2_start.inverse();
   const Eigen::Isometry3d T_1_2_true = T_world_1.inverse() * T_world_2;
 
-  const fleet_align::FleetAlignOptions options;
+  fleet_align::FleetAlignOptions options;
+  if (min_overlap >= 0.0) options.min_overlap = min_overlap;
   fleet_align::FleetAligner aligner(options);
   add_robot(aligner, "robot1", r1.result);
   add_robot(aligner, "robot2", r2.result);
@@ -255,7 +288,8 @@ int main(int argc, char** argv) {
   std::printf("\nTrue T_1_2: (%.2f, %.2f, %.2f) m, yaw %.2f deg\n\n", T_1_2_true.translation().x(),
               T_1_2_true.translation().y(), T_1_2_true.translation().z(), fleet_align::yaw_of(T_1_2_true) / kDeg);
   print_report(outcome.report, T_1_2_true);
-  std::printf("- alignment call, wall clock: %.1f s\n\n", align_s);
+  print_pair_classes(outcome.report, r1.result, r2.result, T_1_2_true, options.cluster);
+  std::printf("\n- alignment call, wall clock: %.1f s\n\n", align_s);
   if (outcome.alignment) {
     const auto& a = *outcome.alignment;
     const Eigen::Isometry3d e_cluster = T_1_2_true.inverse() * a.T_fleet_robot_cluster;

@@ -44,7 +44,11 @@ struct FleetAlignOptions {
     return r;
   }();
   // Overlap after registration (fraction of b's voxels on a's): above the pose graph's 0.3, which
-  // a neighbouring aisle passes, because here no correction check backs it up.
+  // a neighbouring aisle passes, because no correction check backs it up. It depends on the scans'
+  // density: on coop_like at 0.4 deg azimuth (fleet_align_bench, 250 s) pairs in the true frame
+  // reach 0.53-0.96 (mean 0.81), pairs slid by aisles or bays 0.50-0.84 (mean 0.61), and 0.7 sorts
+  // them far better; but on 1 deg scans (the unit tests) right pairs stay below 0.7. So 0.5, with
+  // the ambiguity test as the guard; dense scans may raise it (docs/methods/fleet_align.md).
   double min_overlap = 0.5;
   double overlap_voxel_m = 0.5;               // m, voxel of that test (the pose graph's)
   ClusterOptions cluster;
