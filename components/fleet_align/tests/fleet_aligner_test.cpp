@@ -99,6 +99,26 @@ TEST(FleetAligner, OnePlaceIsTooFewConsistentMatches) {
   EXPECT_NE(outcome.report.reason.find("too few consistent matches"), std::string::npos) << outcome.report.reason;
 }
 
+// Robot a drives the second aisle of coop_like, robot b the cross aisle and the third one: aisles
+// that look alike, 5 m apart. Pair matches slid onto the other aisle exist (measured: 9 of 21
+// accepted, none in the true frame), but they must not make a frame: the invariant is "no wrong
+// frame" (not aligned, or aligned within 0.5 m of the truth).
+TEST(FleetAligner, NeighbouringAislesDoNotMakeAWrongFrame) {
+  const sim::BuiltWorld world = load_world("coop_like");
+  const Eigen::Isometry3d T_b_world = level_transform(3, 4, 0.5);
+  const FleetAlignOptions defaults;
+  FleetAligner aligner(defaults);
+  add_all(aligner, "a", keyframes_at(world, route_poses(world, 70.0, 110.0, 1.0, false), Eigen::Isometry3d::Identity(), 1));
+  add_all(aligner, "b", keyframes_at(world, route_poses(world, 125.0, 165.0, 2.0, false), T_b_world, 2));
+  const AlignmentOutcome outcome = aligner.align("a", "b");
+  print(outcome.report);
+  EXPECT_GT(outcome.report.accepted, 0u);  // the slid matches are there
+  if (outcome.alignment) {
+    EXPECT_LT((T_b_world * outcome.alignment->T_fleet_robot).translation().norm(), 0.5);
+  }
+  EXPECT_FALSE(outcome.report.reason.empty());
+}
+
 TEST(FleetAligner, TooFewKeyframesAndBadCallsAreReported) {
   const FleetAlignOptions defaults;
   FleetAligner aligner(defaults);
