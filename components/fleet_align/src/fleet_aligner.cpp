@@ -156,11 +156,13 @@ AlignmentOutcome FleetAligner::align(const std::string& reference_id, const std:
   }
 
   // 2. Registration from every yaw hypothesis; the best-overlapping converged one is kept.
+  RegistrationOptions registration = options_.registration;
+  registration.planar = registration.planar || options_.planar;
   std::unordered_map<std::size_t, std::vector<NdtGrid>> grids_a, grids_b;
   const auto grids = [&](std::unordered_map<std::size_t, std::vector<NdtGrid>>& cache, const Robot& robot,
                          std::size_t k) -> const std::vector<NdtGrid>& {
     auto it = cache.find(k);
-    if (it == cache.end()) it = cache.emplace(k, grids_of(robot.keyframes[k].keyframe.cloud, options_.registration)).first;
+    if (it == cache.end()) it = cache.emplace(k, grids_of(robot.keyframes[k].keyframe.cloud, registration)).first;
     return it->second;
   };
   const double step_rad = options_.yaw_hypothesis_step_deg * M_PI / 180.0;
@@ -182,7 +184,7 @@ AlignmentOutcome FleetAligner::align(const std::string& reference_id, const std:
       Eigen::Isometry3d guess = Eigen::Isometry3d::Identity();
       guess.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       const RegistrationResult r = register_d2d(grids(grids_b, b, candidate.kb), grids(grids_a, a, candidate.ka),
-                                                guess, options_.registration);
+                                                guess, registration);
       if (!r.converged) continue;
       const double overlap = pose_graph::overlap_fraction(kb.keyframe.cloud, ka.keyframe.cloud, r.T_target_source,
                                                           options_.overlap_voxel_m);

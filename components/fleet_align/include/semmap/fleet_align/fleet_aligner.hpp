@@ -62,7 +62,8 @@ struct FleetAlignOptions {
   // Used for a robot without its own pose graph: a chain of odometry edges of these sigmas.
   double chain_sigma_translation_m = 0.05;    // m
   double chain_sigma_rotation_rad = 0.005;    // rad
-  bool planar = false;                        // SE(2) graphs when no robot graph is given
+  // SE(2): graphs when no robot graph is given, and planar registration (z, roll, pitch kept).
+  bool planar = false;
   pose_graph::OptimizerOptions optimizer = [] {
     pose_graph::OptimizerOptions o;
     o.init = pose_graph::OptimizerOptions::Init::kAsGiven;  // b from the cluster's T_a_b
