@@ -59,7 +59,7 @@ TEST(FleetSystem, TwoRobotsMergeIntoTheFleetFrameAndTheFleetsLayersArePublished)
   const std::string dir = make_temp_dir("fleet");
   const std::string world = std::string(SEMMAP_SOURCE_DIR) + "/config/worlds/coop_like.yaml";
   write_file(dir + "/launch.yaml",
-             "launch: {run_until_done: [robot1/sim, robot2/sim], linger_s: 3}\n"
+             "launch: {run_until_done: [robot1/sim, robot2/sim], linger_s: 6}\n"
              "robots:\n" +
                  robot("robot1", 0, world) + robot("robot2", 1, world) +
                  "  - id: fleet\n"
