@@ -1,24 +1,23 @@
-# The README's main job: one simulated robot drives through the coop_like warehouse
-# (config/worlds/coop_like.yaml); its lidar odometry and pose graph map it (output/demo/map/:
-# keyframes.tum, keyframes/, graph.g2o, map.pcd), the occupancy component raytraces the keyframes
-# into the 2D navigation map (output/demo/occupancy/: occupancy.yaml + .pgm, occupancy.png), the
-# shelves component finds racks and pick-slots in the map cloud (output/demo/shelves/: slots.json
-# + .geojson, overlay.png), the declutter component removes clutter from the 2D map by ROSE
-# (output/demo/declutter/), the flow component turns the people detections into a CLiFF-map
-# (output/demo/flow/: cliff.csv, flow.png), the storage component suggests temporary pallet
-# storage from those and the pick-slots (output/demo/storage/), the places component groups the
-# scans into place categories (output/demo/places/: places.json, dendrogram.png), and a recorder writes what is
-# published to output/demo/: lidar scans, wheel odometry, people detections, the ground-truth
-# trajectory, the lidar odometry, the optimised poses, the map cloud, the occupancy grid, the
-# pick-slots, the decluttered grid, the flow map, the storage regions and the place categories.
-# Everything stays on this machine (shared memory and UDP on 127.0.0.1).
+# The README's main job: two simulated robots map the coop_like warehouse together
+# (config/worlds/coop_like.yaml) and the fleet map merges them. robot1 (sim robot_index 0) drives
+# the route forwards from (3, 2.775), robot2 (robot_index 1) backwards from (3, 37.775); each runs
+# its own lidar odometry and pose graph under its robot id. The robot "fleet" merges both
+# (fleet_map: keyframes, poses, the map cloud and people in the fleet frame, here the simulator's
+# world frame) and runs the semantic components on that instance: occupancy (the 2D navigation
+# map), shelves (racks and pick-slots), declutter (ROSE), flow (CLiFF-map of the people), storage
+# (temporary pallet storage) and places (place categories). A fleet manager reads their topics
+# with robot_id "fleet" (docs/fleet.md). Last, the report component reads those layers as a fleet
+# manager would, prints a summary of every layer with its scores against the simulator's truth and
+# writes every layer's image and summary.json to output/demo/report/. Each component's own files
+# are in output/demo/<layer>/; a recorder writes the fleet's layers and the robots' ground truth to
+# output/demo/<robot_id>/. Everything stays on this machine (shared memory and UDP on 127.0.0.1).
 dds:
   domain_id: 0            # $SEMMAP_DOMAIN_ID overrides
   profile: semmap_local
 
 launch:
-  run_until_done: [robot1/sim]   # the run ends once the robot has driven its stretch
-  linger_s: 2.0                  # time for odometry, pose graph and recorder to finish the last scans
+  run_until_done: [robot1/sim, robot2/sim]   # the run ends once both robots have driven their stretch
+  linger_s: 3.0                              # time for odometry, pose graphs and the fleet to finish
 
 robots:
   - id: robot1
@@ -27,39 +26,75 @@ robots:
         type: sim
         params:
           world: worlds/coop_like.yaml
-          robot_index: 0
-          real_time_factor: 4     # 4x faster than real time
+          robot_index: 0          # forwards along the route
+          real_time_factor: 2
           qos: lossless
-          wait_for_readers: 2     # the recorder and the odometry, so no scan is lost at start-up
+          wait_for_readers: 3     # both robots' odometry and the fleet's places see every scan topic reader
           simulation:
-            duration_s: 20        # 200 scans at 10 Hz along the first aisle
+            duration_s: 40
+            lidar: {azimuth_step_deg: 0.4}
       - name: odometry
         type: odometry
-        process: own          # its own process: registration does not compete with the simulator's thread
+        process: own
         params:
-          wait_for_keyframe_readers: 2   # pose graph and occupancy: keyframes are not kept for late joiners
+          wait_for_keyframe_readers: 4   # both pose graphs, the fleet map and the fleet's occupancy
       - name: pose_graph
         type: pose_graph
         params:
-          out_dir: ../output/demo/map
-      - name: shelves
-        type: shelves
+          out_dir: ../output/demo/robot1_map
+  - id: robot2
+    components:
+      - name: sim
+        type: sim
         params:
-          site: sites/coop.yaml   # the profile of the coop_like world's warehouse
-          out_dir: ../output/demo/shelves
+          world: worlds/coop_like.yaml
+          robot_index: 1          # backwards along the route
+          real_time_factor: 2
+          qos: lossless
+          wait_for_readers: 3
+          simulation:
+            duration_s: 40
+            lidar: {azimuth_step_deg: 0.4}
+      - name: odometry
+        type: odometry
+        process: own
+        params:
+          wait_for_keyframe_readers: 4
+      - name: pose_graph
+        type: pose_graph
+        params:
+          out_dir: ../output/demo/robot2_map
+  - id: fleet
+    components:
+      - name: fleet_map
+        type: fleet_map
+        params:
+          robots:
+            # T_fleet_robotmap: a robot's map frame is its first keyframe's sensor pose, i.e. its
+            # start on the route at the lidar's 1.2 m; both start heading +x.
+            - {id: robot1, T_fleet_robotmap: {x_m: 3, y_m: 2.775, z_m: 1.2, yaw_deg: 0}, people_frame: fleet}
+            - {id: robot2, T_fleet_robotmap: {x_m: 3, y_m: 37.775, z_m: 1.2, yaw_deg: 0}, people_frame: fleet}
+          map_period_s: 4
+          wait_for_keyframe_readers: 4   # the fleet's occupancy (and the two pose graphs, which drop them)
+          out_dir: ../output/demo/map
       - name: occupancy
         type: occupancy
         params:
           out_dir: ../output/demo/occupancy
+      - name: shelves
+        type: shelves
+        params:
+          site: sites/coop.yaml
+          out_dir: ../output/demo/shelves
       - name: declutter
         type: declutter
         params:
-          period_s: 2              # the grid changes every keyframe; ROSE takes ~0.1 s
+          period_s: 2
           out_dir: ../output/demo/declutter
       - name: flow
         type: flow
         params:
-          period_s: 2
+          period_s: 4
           out_dir: ../output/demo/flow
       - name: storage
         type: storage
@@ -69,32 +104,25 @@ robots:
       - name: places
         type: places
         params:
-          delta: 0.1
-          cell_m: 2.0              # 2 m cells tell in-aisle from out-of-aisle better on coop_like (docs/methods/places.md)
-          scan_every: 5
-          period_s: 2
+          scan_every: 1           # the fleet's scans are its keyframes' clouds, about one per metre
+          period_s: 5
           out_dir: ../output/demo/places
       - name: recorder
         type: recorder
         params:
           out_dir: ../output/demo
+          all_robots: true
           topics:
-            - {topic: semmap/scans, qos: lossless}
-            - {topic: semmap/wheel_odometry}
-            - {topic: semmap/people}
             - {topic: semmap/ground_truth}
-            - {topic: semmap/odometry}
             - {topic: semmap/poses}
-            - {topic: semmap/map_cloud}
             - {topic: semmap/occupancy}
             - {topic: semmap/pick_slots}
             - {topic: semmap/decluttered}
             - {topic: semmap/flow}
             - {topic: semmap/storage}
             - {topic: semmap/places}
-      - name: report                          # last: it stops after the others published their final layers
+      - name: report                # last: it stops after the others published their final layers
         type: report
         params:
-          out_dir: ../output/demo/report          # every layer's image and summary.json in one folder
-          truth_world: worlds/coop_like.yaml      # scores against the simulator's truth
-          align_to_ground_truth: true             # the robot's map frame is its first keyframe's pose
+          out_dir: ../output/demo/report
+          truth_world: worlds/coop_like.yaml   # scores against the simulator's truth (the fleet frame is its world frame)

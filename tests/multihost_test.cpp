@@ -125,28 +125,39 @@ std::string robot_config(const SimulatedHosts& hosts, const std::string& robot, 
          "          robot_index: " + std::to_string(robot_index) + "\n"
          "          real_time_factor: 2\n"
          "          qos: lossless\n"
-         "          wait_for_readers: 1\n"
+         "          wait_for_readers: 2\n"  // both robots' odometry
          "          simulation: {duration_s: 6, lidar: {azimuth_step_deg: 0.8}}\n"
-         "      - {type: odometry, params: {wait_for_keyframe_readers: 1}}\n"
+         // Both pose graphs, the fleet map and the fleet's occupancy read keyframes.
+         "      - {type: odometry, params: {wait_for_keyframe_readers: 4}}\n"
          "      - {type: pose_graph}\n";
 }
 
-TEST(MultiHost, TwoRobotHostsReachTheFleetHostOverUdpBetweenTheirOwnAddressesOnly) {
+TEST(MultiHost, TwoRobotHostsAndAFleetHostBuildTheFleetMapOverUdpBetweenTheirOwnAddressesOnly) {
   if (const std::string why = skip_reason(); !why.empty()) GTEST_SKIP() << why;
   const std::string tag = "mh" + std::to_string(getpid() % 100000);
   SimulatedHosts hosts(tag, {"fleet", "robot1", "robot2"});
   if (!hosts.error().empty()) GTEST_SKIP() << "cannot create network namespaces: " << hosts.error();
 
   const std::string dir = make_temp_dir("multihost");
-  write_file(dir + "/fleet.yaml", hosts.dds_block("fleet") +
-                                      "robots:\n"
-                                      "  - id: fleet\n"
-                                      "    components:\n"
-                                      "      - type: recorder\n"
-                                      "        params:\n"
-                                      "          out_dir: " + dir + "/recorded\n"
-                                      "          all_robots: true\n"
-                                      "          topics: [{topic: semmap/poses}, {topic: semmap/map_cloud}]\n");
+  // The fleet host: the fleet map of both robots (frames as in config/fleet_two_robots.yaml) and
+  // its occupancy grid, recorded with the robots' own poses.
+  write_file(dir + "/fleet.yaml",
+             hosts.dds_block("fleet") +
+                 "robots:\n"
+                 "  - id: fleet\n"
+                 "    components:\n"
+                 "      - type: fleet_map\n"
+                 "        params:\n"
+                 "          robots:\n"
+                 "            - {id: robot1, T_fleet_robotmap: {x_m: 3, y_m: 2.775, z_m: 1.2}, people_frame: fleet}\n"
+                 "            - {id: robot2, T_fleet_robotmap: {x_m: 3, y_m: 37.775, z_m: 1.2}, people_frame: fleet}\n"
+                 "          republish_scans: false\n"
+                 "      - {type: occupancy, params: {publish_period_s: 0.5}}\n"
+                 "      - type: recorder\n"
+                 "        params:\n"
+                 "          out_dir: " + dir + "/recorded\n"
+                 "          all_robots: true\n"
+                 "          topics: [{topic: semmap/poses}, {topic: semmap/map_cloud}, {topic: semmap/occupancy}]\n");
   write_file(dir + "/robot1.yaml", robot_config(hosts, "robot1", 0));
   write_file(dir + "/robot2.yaml", robot_config(hosts, "robot2", 1));
 
@@ -163,7 +174,13 @@ TEST(MultiHost, TwoRobotHostsReachTheFleetHostOverUdpBetweenTheirOwnAddressesOnl
     const std::string path = dir + "/recorded/" + robot + "/poses.tum";
     return fs::exists(path) && read_tum(path).size() >= 3;
   };
-  EXPECT_TRUE(eventually([&] { return has_poses("robot1") && has_poses("robot2"); }, 10s)) << fleet.log();
+  // The fleet's poses: every keyframe of both robots, once both robots' last poses are in.
+  const auto fleet_complete = [&] {
+    if (!has_poses("robot1") || !has_poses("robot2") || !has_poses("fleet")) return false;
+    return read_tum(dir + "/recorded/fleet/poses.tum").size() ==
+           read_tum(dir + "/recorded/robot1/poses.tum").size() + read_tum(dir + "/recorded/robot2/poses.tum").size();
+  };
+  EXPECT_TRUE(eventually(fleet_complete, 20s)) << fleet.log();
   fleet.signal(SIGINT);
   ASSERT_EQ(fleet.wait(30s), 0) << fleet.log();
 
@@ -174,6 +191,10 @@ TEST(MultiHost, TwoRobotHostsReachTheFleetHostOverUdpBetweenTheirOwnAddressesOnl
     EXPECT_GE(read_tum(path).size(), 4u) << robot;
     EXPECT_FALSE(csv_rows(dir + "/recorded/" + robot + "/map_cloud/index.csv").empty()) << robot;
   }
+  // The fleet host made the fleet's occupancy grid from both robots' keyframes.
+  EXPECT_TRUE(fs::exists(dir + "/recorded/fleet/occupancy.yaml")) << fleet.log();
+  EXPECT_NE(fleet.log().find("robot1: "), std::string::npos) << fleet.log();
+
   // Every frame went host to host as unicast: the switch saw traffic from each host, no multicast
   // (IPv6 is off in the namespaces, so nothing else on them sends any).
   for (int port = 0; port < 3; ++port) {

@@ -38,7 +38,7 @@ class LaunchConfigTest : public ::testing::Test {
 };
 
 TEST_F(LaunchConfigTest, TheShippedConfigsAreValid) {
-  for (const char* name : {"demo.yaml"}) {
+  for (const char* name : {"demo.yaml", "one_robot.yaml", "fleet_two_robots.yaml", "fleet_server.yaml", "robot.yaml"}) {
     const LaunchConfig config = read_launch_config(std::string(SEMMAP_SOURCE_DIR) + "/config/" + name, registry_);
     EXPECT_FALSE(config.components.empty()) << name;
   }
