@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libpcl-dev libceres-dev libopencv-dev
   libgtest-dev libgmock-dev libyaml-cpp-dev libnanoflann-dev libfftw3-dev
   libcli11-dev nlohmann-json3-dev zlib1g-dev liboctomap-dev
+  cyclonedds-dev cyclonedds-tools  # the second DDS implementation of the interoperability test
   iproute2 procps
 )
 

@@ -21,3 +21,23 @@ semmap_add_test(places_tool_tests SOURCES places_tool_test.cpp places_system_tes
 if(TARGET places_tool_tests)
   add_dependencies(places_tool_tests semmap semmap-launch)
 endif()
+
+# Interoperability with a second DDS implementation: a Cyclone DDS client reads semmap's maps.
+# Optional at configure time (Debian cyclonedds-dev + cyclonedds-tools; scripts/setup.sh installs
+# them, so CI runs it); without it the test is built and reports itself skipped.
+find_package(CycloneDDS CONFIG QUIET)
+find_program(SEMMAP_IDLC idlc)
+if(CycloneDDS_FOUND AND SEMMAP_IDLC)
+  add_subdirectory(interop)
+else()
+  message(STATUS "Cyclone DDS (cyclonedds-dev, cyclonedds-tools) not found: the interoperability test will skip")
+endif()
+semmap_add_test(interop_cyclone_tests SOURCES interop_cyclone_test.cpp
+  LIBS semmap_test_harness semmap::core nlohmann_json::nlohmann_json LABELS system TIMEOUT 120 COST 30)
+if(TARGET interop_cyclone_tests)
+  add_dependencies(interop_cyclone_tests semmap-launch)
+  if(TARGET semmap_cyclone_client)
+    add_dependencies(interop_cyclone_tests semmap_cyclone_client semmap_cyclone_client_v2)
+    target_compile_definitions(interop_cyclone_tests PRIVATE SEMMAP_HAVE_CYCLONE=1)
+  endif()
+endif()

@@ -1,0 +1,56 @@
+# The Cyclone DDS interoperability client (tests/interop_cyclone_test.cpp runs it against a real
+# semmap-launch). Its types are compiled from semmap's own idl/ by Cyclone's idlc (C API; Debian
+# has no C++ binding for Cyclone 0.10), in the build tree, never committed.
+# Included by tests/CMakeLists.txt only when CycloneDDS was found.
+
+# semmap_cyclone_types(TARGET OUT_DIR IDL_FILE...): one idlc run per file (idlc takes one file),
+# all in one custom command; a static C library of the generated code.
+function(semmap_cyclone_types target out_dir)
+  set(commands)
+  set(sources)
+  set(outputs)
+  foreach(idl IN LISTS ARGN)
+    get_filename_component(name ${idl} NAME_WE)
+    list(APPEND sources ${out_dir}/${name}.c)
+    list(APPEND outputs ${out_dir}/${name}.c ${out_dir}/${name}.h)
+    # -x final: what fastddsgen 2.3 / Fast DDS 2.9 make of a struct without an annotation (plain
+    # XCDR1, no member headers); said explicitly so a future idlc default cannot change it.
+    list(APPEND commands COMMAND ${SEMMAP_IDLC} -x final -I ${CMAKE_SOURCE_DIR}/idl -o ${out_dir} ${idl})
+  endforeach()
+  add_custom_command(
+    OUTPUT ${outputs}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir}
+    ${commands}
+    DEPENDS ${ARGN}
+    COMMENT "idlc: ${target}"
+    VERBATIM)
+  add_library(${target} STATIC ${sources})
+  target_include_directories(${target} SYSTEM PUBLIC ${out_dir})
+  target_link_libraries(${target} PUBLIC CycloneDDS::ddsc)
+endfunction()
+
+find_program(SEMMAP_IDLC idlc REQUIRED)
+set(map_idl Common OccupancyGrid DeclutteredGrid PickSlots StorageRegions FlowMap PlaceCategories)
+set(current_idl)
+set(v2_idl)
+foreach(name IN LISTS map_idl)
+  list(APPEND current_idl ${CMAKE_SOURCE_DIR}/idl/${name}.idl)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/idl_v2/${name}.idl)
+    list(APPEND v2_idl ${CMAKE_CURRENT_SOURCE_DIR}/idl_v2/${name}.idl)
+  else()
+    list(APPEND v2_idl ${CMAKE_SOURCE_DIR}/idl/${name}.idl)
+  endif()
+endforeach()
+semmap_cyclone_types(semmap_cyclone_types ${CMAKE_CURRENT_BINARY_DIR}/generated/current ${current_idl})
+semmap_cyclone_types(semmap_cyclone_types_v2 ${CMAKE_CURRENT_BINARY_DIR}/generated/v2 ${v2_idl})
+
+# The client, and the same client built against idl_v2/ (a fleet manager on another IDL version).
+foreach(variant IN ITEMS "" "_v2")
+  set(target semmap_cyclone_client${variant})
+  add_executable(${target} cyclone_client.cpp received_maps.cpp)
+  target_link_libraries(${target} PRIVATE semmap_cyclone_types${variant} semmap::core nlohmann_json::nlohmann_json
+                                          CLI11::CLI11)
+  target_compile_definitions(${target} PRIVATE
+    SEMMAP_CYCLONE_DEFAULT_CONFIG="${CMAKE_SOURCE_DIR}/config/dds/cyclone_local.xml")
+  semmap_target_defaults(${target})
+endforeach()
