@@ -37,7 +37,7 @@ semmap_add_test(interop_cyclone_tests SOURCES interop_cyclone_test.cpp
 if(TARGET interop_cyclone_tests)
   add_dependencies(interop_cyclone_tests semmap-launch)
   if(TARGET semmap_cyclone_client)
-    add_dependencies(interop_cyclone_tests semmap_cyclone_client semmap_cyclone_client_v2)
+    add_dependencies(interop_cyclone_tests semmap_cyclone_client semmap_cyclone_client_v2 semmap_cyclone_client_renamed)
     target_compile_definitions(interop_cyclone_tests PRIVATE SEMMAP_HAVE_CYCLONE=1)
   endif()
 endif()

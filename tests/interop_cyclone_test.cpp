@@ -161,9 +161,10 @@ TEST(InteropCyclone, LateCycloneClientGetsTheFinalMapsAtOnce) {
   fs::remove_all(dir);
 }
 
-// A fleet manager built against another version of the IDL (tests/interop/idl_v2: one field more
-// in OccupancyGrid, same type name) is told why it gets no occupancy grid, still gets the topics
-// whose IDL did not change, and semmap neither notices nor stops serving the current client.
+// Fleet managers built against another version of the IDL (tests/interop/idl_v2: one field more
+// in OccupancyGrid, same type name; tests/interop/idl_renamed: the type renamed) are told why they
+// get no occupancy grid, still get the topics whose IDL did not change, and semmap neither
+// notices nor stops serving a current client meanwhile.
 TEST(InteropCyclone, ClientOnAnotherIdlVersionIsToldWhyAndTheFleetKeepsWorking) {
   const std::string dir = make_temp_dir("interop_v2");
   const int domain = unique_domain_id();
@@ -180,7 +181,11 @@ TEST(InteropCyclone, ClientOnAnotherIdlVersionIsToldWhyAndTheFleetKeepsWorking) 
   current_args.insert(current_args.end(), topics.begin(), topics.end());
   for (const char* a : {"--timeout-s", "20", "--quiet-s", "0.5", "--out-dir"}) current_args.push_back(a);
   current_args.push_back(dir + "/client");
+  std::vector<std::string> renamed_args = old_args;
+  renamed_args[0] = client_path("_renamed");
+  renamed_args.back() = dir + "/client_renamed";
   LaunchedProcess old_client(old_args, domain, dir + "/client_v2.log");
+  LaunchedProcess renamed_client(renamed_args, domain, dir + "/client_renamed.log");
   LaunchedProcess current_client(current_args, domain, dir + "/client.log");
 
   // Exit 3: a type mismatch; the message names the topic, the type and the likely cause.
@@ -198,6 +203,20 @@ TEST(InteropCyclone, ClientOnAnotherIdlVersionIsToldWhyAndTheFleetKeepsWorking) 
   EXPECT_FALSE(fs::exists(dir + "/client_v2/occupancy.yaml")) << "nothing misread was written";
   // The unchanged type still arrives for the old client.
   EXPECT_TRUE(old_summary.at("topics").at("semmap/pick_slots").contains("first_sample_s")) << old_summary.dump(1);
+
+  // A renamed type: no match at all; the client finds the writer in discovery and names both types.
+  EXPECT_EQ(renamed_client.wait(30s), 3) << renamed_client.log();
+  const std::string renamed_log = renamed_client.log();
+  EXPECT_NE(renamed_log.find("semmap/occupancy: a writer publishes type 'semmap::msg::OccupancyGrid', this client "
+                             "reads 'semmap::msg::OccupancyGridV2': they cannot match"),
+            std::string::npos)
+      << renamed_log;
+  const nlohmann::json renamed_summary = read_summary(dir + "/client_renamed");
+  EXPECT_EQ(renamed_summary.at("topics").at("semmap/occupancy").at("matched_writers"), 0);
+  EXPECT_NE(renamed_summary.at("topics").at("semmap/occupancy").at("problem").get<std::string>().find("IDL mismatch"),
+            std::string::npos)
+      << renamed_summary.dump(1);
+  EXPECT_TRUE(renamed_summary.at("topics").at("semmap/pick_slots").contains("first_sample_s"));
 
   // The rest keeps working: semmap still runs and the current client got everything.
   EXPECT_TRUE(semmap.running()) << semmap.log();

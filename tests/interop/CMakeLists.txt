@@ -31,26 +31,36 @@ endfunction()
 
 find_program(SEMMAP_IDLC idlc REQUIRED)
 set(map_idl Common OccupancyGrid DeclutteredGrid PickSlots StorageRegions FlowMap PlaceCategories)
-set(current_idl)
-set(v2_idl)
-foreach(name IN LISTS map_idl)
-  list(APPEND current_idl ${CMAKE_SOURCE_DIR}/idl/${name}.idl)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/idl_v2/${name}.idl)
-    list(APPEND v2_idl ${CMAKE_CURRENT_SOURCE_DIR}/idl_v2/${name}.idl)
-  else()
-    list(APPEND v2_idl ${CMAKE_SOURCE_DIR}/idl/${name}.idl)
-  endif()
+# Variants: the current idl/, and two other "versions" of it for the IDL-mismatch test, each
+# replacing some of idl/'s files: idl_v2/ (a field added, same type name) and idl_renamed/ (the
+# type renamed).
+foreach(variant IN ITEMS current v2 renamed)
+  set(files)
+  foreach(name IN LISTS map_idl)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/idl_${variant}/${name}.idl)
+      list(APPEND files ${CMAKE_CURRENT_SOURCE_DIR}/idl_${variant}/${name}.idl)
+    else()
+      list(APPEND files ${CMAKE_SOURCE_DIR}/idl/${name}.idl)
+    endif()
+  endforeach()
+  semmap_cyclone_types(semmap_cyclone_types_${variant} ${CMAKE_CURRENT_BINARY_DIR}/generated/${variant} ${files})
 endforeach()
-semmap_cyclone_types(semmap_cyclone_types ${CMAKE_CURRENT_BINARY_DIR}/generated/current ${current_idl})
-semmap_cyclone_types(semmap_cyclone_types_v2 ${CMAKE_CURRENT_BINARY_DIR}/generated/v2 ${v2_idl})
 
-# The client, and the same client built against idl_v2/ (a fleet manager on another IDL version).
-foreach(variant IN ITEMS "" "_v2")
-  set(target semmap_cyclone_client${variant})
+# The client (semmap_cyclone_client), and the same client built against the other versions
+# (semmap_cyclone_client_v2, semmap_cyclone_client_renamed: fleet managers on another IDL).
+foreach(variant IN ITEMS current v2 renamed)
+  if(variant STREQUAL "current")
+    set(target semmap_cyclone_client)
+  else()
+    set(target semmap_cyclone_client_${variant})
+  endif()
   add_executable(${target} cyclone_client.cpp received_maps.cpp)
-  target_link_libraries(${target} PRIVATE semmap_cyclone_types${variant} semmap::core nlohmann_json::nlohmann_json
+  target_link_libraries(${target} PRIVATE semmap_cyclone_types_${variant} semmap::core nlohmann_json::nlohmann_json
                                           CLI11::CLI11)
   target_compile_definitions(${target} PRIVATE
     SEMMAP_CYCLONE_DEFAULT_CONFIG="${CMAKE_SOURCE_DIR}/config/dds/cyclone_local.xml")
+  if(variant STREQUAL "renamed")
+    target_compile_definitions(${target} PRIVATE SEMMAP_CLIENT_IDL_RENAMED)
+  endif()
   semmap_target_defaults(${target})
 endforeach()

@@ -18,6 +18,13 @@
 #include "semmap/core/occupancy_grid.hpp"
 #include "semmap/core/pick_slots.hpp"
 
+#ifdef SEMMAP_CLIENT_IDL_RENAMED
+// The client built against tests/interop/idl_renamed, where the grid's type is OccupancyGridV2:
+// the same code, under the other name.
+typedef semmap_msg_OccupancyGridV2 semmap_msg_OccupancyGrid;
+#define semmap_msg_OccupancyGrid_desc semmap_msg_OccupancyGridV2_desc
+#endif
+
 namespace semmap::interop {
 
 // Throw std::invalid_argument naming the robot and field when a sample is inconsistent (a cell
