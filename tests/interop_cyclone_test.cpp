@@ -29,6 +29,8 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
+#ifdef SEMMAP_HAVE_CYCLONE
+
 // The instance the client collects. Until the fleet_map component publishes the merged map as
 // robot_id "fleet", the test reads a robot's own maps; switching to the fleet map is this line.
 const std::string kRobotId = "robot1";
@@ -77,8 +79,6 @@ std::optional<unsigned long> stop_figure(const std::string& log, const std::stri
 }
 
 nlohmann::json read_summary(const std::string& dir) { return nlohmann::json::parse(read_file(dir + "/summary.json")); }
-
-#ifdef SEMMAP_HAVE_CYCLONE
 
 TEST(InteropCyclone, LateCycloneClientGetsTheFinalMapsAtOnce) {
   const std::string dir = make_temp_dir("interop");
