@@ -22,6 +22,11 @@ if(TARGET places_tool_tests)
   add_dependencies(places_tool_tests semmap semmap-launch)
 endif()
 
+# Several hosts on this machine (network namespaces; needs root, skipped otherwise).
+semmap_add_test(multihost_tests SOURCES multihost_test.cpp
+  LIBS semmap_test_harness semmap::core LABELS system TIMEOUT 180 COST 20)
+if(TARGET multihost_tests)
+  add_dependencies(multihost_tests semmap-launch)
 # Interoperability with a second DDS implementation: a Cyclone DDS client reads semmap's maps.
 # Optional at configure time (Debian cyclonedds-dev + cyclonedds-tools; scripts/setup.sh installs
 # them, so CI runs it); without it the test is built and reports itself skipped.
