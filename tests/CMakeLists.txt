@@ -27,6 +27,8 @@ semmap_add_test(multihost_tests SOURCES multihost_test.cpp
   LIBS semmap_test_harness semmap::core LABELS system TIMEOUT 180 COST 20)
 if(TARGET multihost_tests)
   add_dependencies(multihost_tests semmap-launch)
+endif()
+
 # Interoperability with a second DDS implementation: a Cyclone DDS client reads semmap's maps.
 # Optional at configure time (Debian cyclonedds-dev + cyclonedds-tools; scripts/setup.sh installs
 # them, so CI runs it); without it the test is built and reports itself skipped.
