@@ -78,6 +78,25 @@ std::optional<unsigned long> stop_figure(const std::string& log, const std::stri
   return std::stoul(match[1]);
 }
 
+// Waits for the simulator's end, then until the launcher's log has been still for 3 s: the
+// shelves component logs every detection and the occupancy component every rebuild, so by then
+// the last keyframe's map and detection are out (or the client's quiet_s catches the tail).
+bool wait_until_mapped(LaunchedProcess& semmap) {
+  if (!eventually([&] { return semmap.log().find(kRobotId + "/sim: done") != std::string::npos; }, 90s)) return false;
+  std::string seen = semmap.log();
+  auto still_since = std::chrono::steady_clock::now();
+  return eventually(
+      [&] {
+        const std::string now = semmap.log();
+        if (now != seen) {
+          seen = now;
+          still_since = std::chrono::steady_clock::now();
+        }
+        return std::chrono::steady_clock::now() - still_since >= 3s;
+      },
+      30s);
+}
+
 nlohmann::json read_summary(const std::string& dir) { return nlohmann::json::parse(read_file(dir + "/summary.json")); }
 
 TEST(InteropCyclone, LateCycloneClientGetsTheFinalMapsAtOnce) {
@@ -85,8 +104,7 @@ TEST(InteropCyclone, LateCycloneClientGetsTheFinalMapsAtOnce) {
   const int domain = unique_domain_id();
   LaunchedProcess semmap({launcher_path(), write_launch_config(dir)}, domain, dir + "/launch.log");
   // Late: every scan has been published and mapped before the client exists.
-  ASSERT_TRUE(eventually([&] { return semmap.log().find(kRobotId + "/sim: done") != std::string::npos; }, 90s))
-      << semmap.log();
+  ASSERT_TRUE(wait_until_mapped(semmap)) << semmap.log();
 
   // quiet_s 2: the tail of the pipeline (the last keyframes' pose, map and detection) may still
   // land in the first moments; the client keeps the newest.
@@ -169,8 +187,7 @@ TEST(InteropCyclone, ClientOnAnotherIdlVersionIsToldWhyAndTheFleetKeepsWorking) 
   const std::string dir = make_temp_dir("interop_v2");
   const int domain = unique_domain_id();
   LaunchedProcess semmap({launcher_path(), write_launch_config(dir)}, domain, dir + "/launch.log");
-  ASSERT_TRUE(eventually([&] { return semmap.log().find(kRobotId + "/sim: done") != std::string::npos; }, 90s))
-      << semmap.log();
+  ASSERT_TRUE(wait_until_mapped(semmap)) << semmap.log();
 
   const std::vector<std::string> topics = {"--robot-id", kRobotId, "--topics", "semmap/occupancy,semmap/pick_slots"};
   std::vector<std::string> old_args = {client_path("_v2")};

@@ -64,3 +64,9 @@ foreach(variant IN ITEMS current v2 renamed)
   endif()
   semmap_target_defaults(${target})
 endforeach()
+
+semmap_add_test(interop_received_maps_tests SOURCES received_maps_test.cpp received_maps.cpp
+  LIBS semmap_cyclone_types_current semmap::core nlohmann_json::nlohmann_json)
+if(TARGET interop_received_maps_tests)
+  target_include_directories(interop_received_maps_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
