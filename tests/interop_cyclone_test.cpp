@@ -118,8 +118,10 @@ TEST(InteropCyclone, LateCycloneClientGetsTheFinalMapsAtOnce) {
   const nlohmann::json summary = read_summary(dir + "/client");
   const nlohmann::json& occupancy = summary.at("topics").at("semmap/occupancy");
   const nlohmann::json& slots = summary.at("topics").at("semmap/pick_slots");
-  // At once: a TRANSIENT_LOCAL writer hands its latest sample to a matching late reader. 5 s
-  // covers discovery on a loaded 2-core machine (0.13 s measured on an idle one).
+  // At once: a TRANSIENT_LOCAL writer hands its latest sample to a matching late reader as soon
+  // as discovery is through. Measured 0.09 to 3.1 s, evenly spread: Cyclone learns of semmap's
+  // participants at their next periodic announcement (Fast DDS's default period, 3 s); 5 s adds
+  // room for a loaded 2-core machine.
   EXPECT_LT(occupancy.at("first_sample_s").get<double>(), 5.0) << summary.dump(1);
   EXPECT_LT(slots.at("first_sample_s").get<double>(), 5.0) << summary.dump(1);
   EXPECT_EQ(occupancy.at("matched_writers"), 1) << summary.dump(1);
