@@ -120,10 +120,10 @@ TEST(InteropCyclone, LateCycloneClientGetsTheFinalMapsAtOnce) {
   const nlohmann::json& slots = summary.at("topics").at("semmap/pick_slots");
   // At once: a TRANSIENT_LOCAL writer hands its latest sample to a matching late reader as soon
   // as discovery is through. Measured 0.09 to 3.1 s, evenly spread: Cyclone learns of semmap's
-  // participants at their next periodic announcement (Fast DDS's default period, 3 s); 5 s adds
-  // room for a loaded 2-core machine.
-  EXPECT_LT(occupancy.at("first_sample_s").get<double>(), 5.0) << summary.dump(1);
-  EXPECT_LT(slots.at("first_sample_s").get<double>(), 5.0) << summary.dump(1);
+  // participants at their next periodic announcement (Fast DDS's default period, 3 s); 6 s adds
+  // as much again for a loaded 2-core machine.
+  EXPECT_LT(occupancy.at("first_sample_s").get<double>(), 6.0) << summary.dump(1);
+  EXPECT_LT(slots.at("first_sample_s").get<double>(), 6.0) << summary.dump(1);
   EXPECT_EQ(occupancy.at("matched_writers"), 1) << summary.dump(1);
   EXPECT_EQ(occupancy.at("type_name"), "semmap::msg::OccupancyGrid");
 
@@ -219,6 +219,7 @@ TEST(InteropCyclone, ClientOnAnotherIdlVersionIsToldWhyAndTheFleetKeepsWorking) 
   EXPECT_EQ(old_summary.at("complete"), false);
   EXPECT_EQ(old_summary.at("topics").at("semmap/occupancy").at("samples"), 0);
   EXPECT_GE(old_summary.at("topics").at("semmap/occupancy").at("matched_writers"), 1);
+  EXPECT_GE(old_summary.at("topics").at("semmap/occupancy").at("undeserialisable_samples"), 1);
   EXPECT_FALSE(fs::exists(dir + "/client_v2/occupancy.yaml")) << "nothing misread was written";
   // The unchanged type still arrives for the old client.
   EXPECT_TRUE(old_summary.at("topics").at("semmap/pick_slots").contains("first_sample_s")) << old_summary.dump(1);

@@ -26,6 +26,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -69,6 +70,8 @@ struct TopicState {
   std::function<void(const std::string& dir)> write_files;  // files of its latest sample
   std::set<std::string> other_type_names;    // writers of this topic name with another type name
   std::uint32_t matched_writers = 0;
+  std::optional<double> first_matched_s;    // when a writer first matched
+  std::size_t undeserialisable = 0;          // samples Cyclone could not deserialise (its warning)
   std::uint32_t incompatible_qos = 0;
   std::uint32_t last_incompatible_policy = 0;
   std::string conversion_error;              // a sample that arrived but is inconsistent
@@ -137,8 +140,30 @@ const char* policy_name(std::uint32_t id) {
   }
 }
 
+// Cyclone's log messages: "deserialization <topic>/<type> failed" is counted per topic (a writer
+// whose type has our name but another layout: another IDL version). Called on Cyclone's receive
+// threads. Printing them is left to Cyclone's tracing (cyclone_local.xml: warnings to stderr).
+struct CycloneLog {
+  std::mutex mutex;
+  std::map<std::string, std::size_t> undeserialisable;  // by topic name
+  std::vector<std::string> topic_names;
+
+  static void sink(void* self, const dds_log_data_t* data) {
+    auto* log = static_cast<CycloneLog*>(self);
+    const std::string message(data->message, data->size);
+    std::lock_guard<std::mutex> lock(log->mutex);
+    for (const std::string& name : log->topic_names) {
+      if (message.find("deserialization " + name + "/") != std::string::npos) ++log->undeserialisable[name];
+    }
+  }
+};
+
+// A writer matched at least this long and nothing arrived: over loopback a sample takes
+// milliseconds, so it is not on its way.
+constexpr double kMatchedLongEnough_s = 1.0;
+
 // Why a required topic has no sample of the robot, in words a fleet operator can act on.
-std::string problem_of(const TopicState& t, const ClientOptions& options) {
+std::string problem_of(const TopicState& t, const ClientOptions& options, double elapsed_s) {
   if (!t.conversion_error.empty()) return "a sample arrived but is inconsistent: " + t.conversion_error;
   if (!t.other_type_names.empty()) {
     std::string names;
@@ -150,10 +175,19 @@ std::string problem_of(const TopicState& t, const ClientOptions& options) {
     return std::string("QoS incompatible with the writers (") + policy_name(t.last_incompatible_policy) +
            "): semmap's map topics are RELIABLE + TRANSIENT_LOCAL";
   }
-  if (t.matched_writers > 0 && t.samples == 0) {
+  if (t.undeserialisable > 0) {
+    return "IDL mismatch: " + std::to_string(t.undeserialisable) + " sample(s) from the " +
+           std::to_string(t.matched_writers) + " matched writer(s) could not be deserialised: same type name '" +
+           t.descriptor->m_typename + "', another layout (another IDL version); Cyclone dropped them";
+  }
+  if (t.matched_writers > 0 && t.samples == 0 && elapsed_s - t.first_matched_s.value_or(elapsed_s) >= kMatchedLongEnough_s) {
     return std::to_string(t.matched_writers) + " writer(s) matched (same type name '" + t.descriptor->m_typename +
-           "') but no sample could be read: the writers' IDL likely has another layout (another IDL version); "
-           "Cyclone drops samples it cannot deserialise";
+           "') for " + std::to_string(elapsed_s - *t.first_matched_s) +
+           " s but no sample could be read: the writers' IDL likely has another layout (another IDL version)";
+  }
+  if (t.matched_writers > 0 && t.samples == 0) {
+    return "a writer matched only " + std::to_string(elapsed_s - t.first_matched_s.value_or(elapsed_s)) +
+           " s before the timeout and nothing came yet: a longer --timeout-s may do";
   }
   if (t.matched_writers > 0) {
     std::string seen;
@@ -173,6 +207,12 @@ int run(const ClientOptions& options) {
       if (name == t.name) topics.push_back(std::move(t));
     }
   }
+
+  CycloneLog cyclone_log;
+  for (const TopicState& t : topics) cyclone_log.topic_names.push_back(t.name);
+  dds_set_log_sink(&CycloneLog::sink, &cyclone_log);
+  // Restores Cyclone's own sink however run() ends, before cyclone_log goes.
+  const std::unique_ptr<void, void (*)(void*)> restore_sink(&cyclone_log, [](void*) { dds_set_log_sink(nullptr, nullptr); });
 
   // Cyclone's own configuration, not the environment's: this client must stay on loopback.
   const std::string config = read_text(options.cyclone_config);
@@ -234,6 +274,11 @@ int run(const ClientOptions& options) {
       dds_subscription_matched_status_t matched;
       if (dds_get_subscription_matched_status(t.reader, &matched) == DDS_RETCODE_OK) {
         t.matched_writers = matched.current_count;
+        if (t.matched_writers > 0 && !t.first_matched_s) t.first_matched_s = seconds_since_start();
+      }
+      {
+        std::lock_guard<std::mutex> lock(cyclone_log.mutex);
+        t.undeserialisable = cyclone_log.undeserialisable[t.name];
       }
       dds_requested_incompatible_qos_status_t incompatible;
       if (dds_get_requested_incompatible_qos_status(t.reader, &incompatible) == DDS_RETCODE_OK &&
@@ -295,8 +340,12 @@ int run(const ClientOptions& options) {
       j["latest"] = t.latest;
       if (t.write_files) t.write_files(options.out_dir);
     } else {
-      j["problem"] = problem_of(t, options);
-      type_mismatch = type_mismatch || !t.other_type_names.empty() || (t.matched_writers > 0 && t.samples == 0);
+      const double elapsed_s = seconds_since_start();
+      j["problem"] = problem_of(t, options, elapsed_s);
+      j["undeserialisable_samples"] = t.undeserialisable;
+      type_mismatch = type_mismatch || !t.other_type_names.empty() || t.undeserialisable > 0 ||
+                      (t.matched_writers > 0 && t.samples == 0 &&
+                       elapsed_s - t.first_matched_s.value_or(elapsed_s) >= kMatchedLongEnough_s);
       std::cerr << "semmap_cyclone_client: " << t.name << ": nothing from " << options.robot_id << " in "
                 << options.timeout_s << " s: " << j["problem"].get<std::string>() << "\n";
     }
