@@ -208,12 +208,6 @@ int run(const ClientOptions& options) {
     }
   }
 
-  CycloneLog cyclone_log;
-  for (const TopicState& t : topics) cyclone_log.topic_names.push_back(t.name);
-  dds_set_log_sink(&CycloneLog::sink, &cyclone_log);
-  // Restores Cyclone's own sink however run() ends, before cyclone_log goes.
-  const std::unique_ptr<void, void (*)(void*)> restore_sink(&cyclone_log, [](void*) { dds_set_log_sink(nullptr, nullptr); });
-
   // Cyclone's own configuration, not the environment's: this client must stay on loopback.
   const std::string config = read_text(options.cyclone_config);
   const dds_entity_t domain = dds_create_domain(static_cast<dds_domainid_t>(options.domain_id), config.c_str());
@@ -228,6 +222,14 @@ int run(const ClientOptions& options) {
     dds_delete(domain);
     return 2;
   }
+  // From here on (configuration read, tracing set up), Cyclone's log also comes to us. Before,
+  // its default sink prints configuration errors.
+  CycloneLog cyclone_log;
+  for (const TopicState& t : topics) cyclone_log.topic_names.push_back(t.name);
+  dds_set_log_sink(&CycloneLog::sink, &cyclone_log);
+  // Restores Cyclone's own sink however run() ends, before cyclone_log goes.
+  const std::unique_ptr<void, void (*)(void*)> restore_sink(&cyclone_log, [](void*) { dds_set_log_sink(nullptr, nullptr); });
+
   // The `map` profile of config/dds/semmap_profiles.xml, reader side.
   dds_qos_t* qos = dds_create_qos();
   dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
