@@ -8,6 +8,7 @@
 #include <string>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 
 #include "semmap/registration/ndt_grid.hpp"
 
@@ -23,6 +24,11 @@ std::optional<OptionError> NdtHistogramOptions::Validate() const {
   if (linear_ratio <= 1.0) return OptionError{"linear_ratio", "must be > 1 (got " + std::to_string(linear_ratio) + ")"};
   if (planar_ratio <= 1.0) return OptionError{"planar_ratio", "must be > 1 (got " + std::to_string(planar_ratio) + ")"};
   if (auto e = require_positive("planar_azimuth_bins", planar_azimuth_bins)) return e;
+  if (planar_azimuth_bins % 2 != 0) {
+    return OptionError{"planar_azimuth_bins", "must be even, so that walls perpendicular to the dominant direction fall "
+                                              "in a sector's middle, not on a sector edge (got " +
+                                                  std::to_string(planar_azimuth_bins) + ")"};
+  }
   if (auto e = require_positive("planar_elevation_rings", planar_elevation_rings)) return e;
   if (auto e = require_in_range("cap_elevation_deg", cap_elevation_deg, 1e-6, 90.0)) return e;
   if (auto e = require_positive("spherical_bins", spherical_bins)) return e;
@@ -61,13 +67,13 @@ double elevation(const Eigen::Vector3d& n) { return std::asin(std::clamp(std::ab
 
 }  // namespace
 
-NdtHistogram ndt_histogram(const PointCloud& scan_sensor, const NdtHistogramOptions& options) {
-  if (auto e = options.Validate()) throw std::invalid_argument("NdtHistogramOptions." + e->field + ": " + e->rule);
+namespace {
+
+std::vector<ClassifiedCell> classified_cells(const PointCloud& scan_sensor, const NdtHistogramOptions& options) {
   NdtGridOptions grid_options;
   grid_options.resolution_m = options.cell_m;
   grid_options.min_points_per_cell = options.min_points_per_cell;
   const NdtGrid grid(scan_sensor, grid_options);
-
   std::vector<ClassifiedCell> cells;
   cells.reserve(grid.size());
   const Eigen::Vector3d origin = scan_sensor.sensor_origin;
@@ -92,21 +98,49 @@ NdtHistogram ndt_histogram(const PointCloud& scan_sensor, const NdtHistogramOpti
     }
     cells.push_back(c);
   }
+  return cells;
+}
 
-  NdtHistogram out;
-  out.bins = Eigen::VectorXd::Zero(options.size());
-  out.cells = static_cast<int>(cells.size());
-  if (cells.empty()) return out;
+bool is_wall(const ClassifiedCell& c) {
+  return c.shape == ClassifiedCell::Shape::kPlanar && elevation(c.normal) < kWallElevationRad;
+}
 
-  // The dominant wall direction: mode of the wall normals' azimuth modulo 180 degrees.
-  std::array<double, kAzimuthModeBins> azimuth_counts{};
-  std::vector<double> wall_azimuths;
+// Half width of the window the dominant direction is refined in.
+constexpr double kRefineWindowRad = (kAzimuthModeSmoothing + 0.5) * kPi / kAzimuthModeBins;
+
+// Mean offset from `centre_rad` (mod 180 degrees) of the wall azimuths within the refine window; 0 when none.
+double mean_offset_near(const std::vector<ClassifiedCell>& cells, double centre_rad) {
+  double offset_sum = 0.0;
+  int offset_count = 0;
   for (const ClassifiedCell& c : cells) {
-    if (c.shape != ClassifiedCell::Shape::kPlanar || elevation(c.normal) >= kWallElevationRad) continue;
-    wall_azimuths.push_back(azimuth_mod_pi(c.normal));
-    const int b = std::min(kAzimuthModeBins - 1, static_cast<int>(wall_azimuths.back() / kPi * kAzimuthModeBins));
+    if (!is_wall(c)) continue;
+    const double offset = std::remainder(azimuth_mod_pi(c.normal) - centre_rad, kPi);  // in [-pi/2, pi/2]
+    if (std::abs(offset) <= kRefineWindowRad) {
+      offset_sum += offset;
+      ++offset_count;
+    }
+  }
+  return offset_count > 0 ? offset_sum / offset_count : 0.0;
+}
+
+double wrap_mod_pi(double a) {
+  a = std::fmod(a, kPi);
+  return a < 0 ? a + kPi : a;
+}
+
+// The dominant wall direction: mode of the wall normals' azimuth modulo 180 degrees in a 1 degree
+// histogram smoothed over +-3 degrees, refined to the mean azimuth inside the winning window (so
+// it does not depend on how a wall's normals straddle a bin edge). nullopt without wall cells.
+std::optional<double> dominant_wall_azimuth(const std::vector<ClassifiedCell>& cells) {
+  std::array<double, kAzimuthModeBins> azimuth_counts{};
+  int walls = 0;
+  for (const ClassifiedCell& c : cells) {
+    if (!is_wall(c)) continue;
+    ++walls;
+    const int b = std::min(kAzimuthModeBins - 1, static_cast<int>(azimuth_mod_pi(c.normal) / kPi * kAzimuthModeBins));
     azimuth_counts[static_cast<std::size_t>(b)] += 1.0;
   }
+  if (walls == 0) return std::nullopt;
   int best_bin = 0;
   double best = -1.0;
   for (int b = 0; b < kAzimuthModeBins; ++b) {
@@ -119,23 +153,42 @@ NdtHistogram ndt_histogram(const PointCloud& scan_sensor, const NdtHistogramOpti
       best_bin = b;
     }
   }
-  // Refined to the mean of the azimuths in the winning window, so the direction does not depend on
-  // how a wall's normals straddle a 1 degree bin edge.
   const double mode_rad = (best_bin + 0.5) * kPi / kAzimuthModeBins;
-  const double window_rad = (kAzimuthModeSmoothing + 0.5) * kPi / kAzimuthModeBins;
-  double offset_sum = 0.0;
-  int offset_count = 0;
-  for (double a : wall_azimuths) {
-    double offset = std::remainder(a - mode_rad, kPi);  // in [-pi/2, pi/2]
-    if (std::abs(offset) <= window_rad) {
-      offset_sum += offset;
-      ++offset_count;
-    }
+  return wrap_mod_pi(mode_rad + mean_offset_near(cells, mode_rad));
+}
+
+PointCloud turned_about_sensor(const PointCloud& scan, double yaw_rad) {
+  PointCloud out = scan;
+  const Eigen::Matrix3f r = Eigen::AngleAxisf(static_cast<float>(yaw_rad), Eigen::Vector3f::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3f o = scan.sensor_origin.cast<float>();
+  for (Eigen::Vector3f& p : out.points) p = r * (p - o) + o;
+  return out;
+}
+
+}  // namespace
+
+NdtHistogram ndt_histogram(const PointCloud& scan_sensor, const NdtHistogramOptions& options) {
+  if (auto e = options.Validate()) throw std::invalid_argument("NdtHistogramOptions." + e->field + ": " + e->rule);
+  std::vector<ClassifiedCell> cells = classified_cells(scan_sensor, options);
+
+  NdtHistogram out;
+  out.bins = Eigen::VectorXd::Zero(options.size());
+  out.cells = static_cast<int>(cells.size());
+  if (cells.empty()) return out;
+
+  // Rotation invariance: the scan is turned so that its dominant wall direction points along x and
+  // the NDT grid is built again, so a wall cuts the axis-aligned cells the same way whatever the
+  // robot's heading (without this second pass a turned wall straddles more cells and the shape
+  // counts move by more than the default delta; docs/methods/places.md). Azimuths are then measured
+  // in the turned frame, from the dominant direction refined there.
+  double reference_rad = 0.0;  // azimuth of sector 0's centre in the frame of `cells`
+  if (const std::optional<double> dominant = dominant_wall_azimuth(cells)) {
+    cells = classified_cells(turned_about_sensor(scan_sensor, -*dominant), options);
+    out.cells = static_cast<int>(cells.size());
+    if (cells.empty()) return out;
+    reference_rad = mean_offset_near(cells, 0.0);
+    out.dominant_azimuth_rad = wrap_mod_pi(*dominant + reference_rad);
   }
-  double dominant = mode_rad + (offset_count > 0 ? offset_sum / offset_count : 0.0);
-  dominant = std::fmod(dominant, kPi);
-  if (dominant < 0) dominant += kPi;
-  out.dominant_azimuth_rad = dominant;
 
   const int per_band = options.bins_per_band();
   const double cap_rad = options.cap_elevation_deg * kPi / 180.0;
@@ -156,9 +209,9 @@ NdtHistogram ndt_histogram(const PointCloud& scan_sensor, const NdtHistogramOpti
           bin = 1 + options.planar_bins() - 1;
         } else {
           const int ring = std::min(options.planar_elevation_rings - 1, static_cast<int>(e / ring_rad));
-          // Sector 0 is centred on the dominant direction.
-          double relative = std::fmod(azimuth_mod_pi(c.normal) - out.dominant_azimuth_rad + 0.5 * sector_rad, kPi);
-          if (relative < 0) relative += kPi;
+          // Sector 0 is centred on the dominant direction; with an even sector count the
+          // perpendicular direction is a sector's centre too, not an edge.
+          const double relative = wrap_mod_pi(azimuth_mod_pi(c.normal) - reference_rad + 0.5 * sector_rad);
           const int sector = std::min(options.planar_azimuth_bins - 1, static_cast<int>(relative / sector_rad));
           bin = 1 + ring * options.planar_azimuth_bins + sector;
         }

@@ -41,6 +41,19 @@ inline PointCloud hall_scan() {
   return c;
 }
 
+// The end of an aisle: floor, two 15 m rack faces 1.5 m either side along x and an 8 m cross wall
+// closing the aisle 11.7 m ahead: walls in two perpendicular directions, more along x than across.
+// The edges are off the 1 m cell grid: a row of points exactly on a cell face would jump between
+// cells on the float rounding of a turn (real scans have no such rows).
+inline PointCloud aisle_end_scan() {
+  PointCloud c;
+  add_plane(c, {-3.3, -4.3, -1.2}, {15, 0, 0}, {0, 8, 0}, 0.2);
+  add_plane(c, {-3.3, -1.5, -1.2}, {15, 0, 0}, {0, 0, 4});
+  add_plane(c, {-3.3, 1.5, -1.2}, {15, 0, 0}, {0, 0, 4});
+  add_plane(c, {11.7, -4.3, -1.2}, {0, 8, 0}, {0, 0, 4});
+  return c;
+}
+
 inline PointCloud rotated(const PointCloud& scan, double yaw_rad) {
   PointCloud out = scan;
   const Eigen::Matrix3f r = Eigen::AngleAxisf(static_cast<float>(yaw_rad), Eigen::Vector3f::UnitZ()).toRotationMatrix();

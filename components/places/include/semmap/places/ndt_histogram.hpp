@@ -5,10 +5,13 @@
 // direction, spherical cells by how close to planar they are, and every cell also by its range
 // band. The counts are normalised to sum to one (docs/methods/places.md).
 //
-// Rotation about the vertical is removed by construction: normal azimuths are measured from the
-// scan's dominant wall direction (the mode of the near-vertical planes' normal azimuths, modulo
-// 180 degrees), so two scans taken at the same spot with different headings give the same
-// descriptor, and the plain Euclidean distance between descriptors is rotation invariant.
+// Rotation about the vertical is removed by construction: the scan's dominant wall direction (the
+// mode of the near-vertical planes' normal azimuths, modulo 180 degrees) is found, the scan is
+// turned so that it points along x and the NDT grid is built again (so walls cut the cells the same
+// way whatever the heading), and normal azimuths are measured from it. Two scans taken at the same
+// spot with different headings give nearly the same descriptor, and the plain Euclidean distance
+// between descriptors is rotation invariant (up to the dominant direction itself flipping between
+// two near-equal wall directions ~90 degrees apart; docs/methods/places.md).
 
 #include <optional>
 #include <vector>
@@ -25,7 +28,9 @@ struct NdtHistogramOptions {
   int min_points_per_cell = 6;         // cells with fewer points are not classified (count)
   double linear_ratio = 50.0;          // linear when lambda3 > ratio * lambda2 (ORU: 50)
   double planar_ratio = 50.0;          // planar when lambda2 > ratio * lambda1 (ORU: 50)
-  int planar_azimuth_bins = 13;        // azimuth sectors over 180 degrees, per elevation ring
+  // Azimuth sectors over 180 degrees, per elevation ring; even, so that walls perpendicular to the
+  // dominant direction fall in a sector's middle (sector n/2), not on an edge between two sectors.
+  int planar_azimuth_bins = 12;
   int planar_elevation_rings = 3;      // rings of normal elevation below the cap
   double cap_elevation_deg = 75.0;     // normals steeper than this (floors, ceilings): one bin
   int spherical_bins = 10;             // bins of log(lambda2 / lambda1) in [0, log(planar_ratio))
