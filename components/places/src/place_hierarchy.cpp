@@ -216,11 +216,24 @@ std::vector<double> split_distances(const PlaceCategories& categories) {
 
 double delta_for_category_count(const PlaceCategories& categories, int count) {
   if (categories.nodes.empty()) return -1.0;
-  if (count_at(categories, categories.delta) == count) return categories.delta;
-  for (double d : split_distances(categories)) {  // descending: the largest delta with this count
-    if (count_at(categories, d) == count) return d;
+  // The count is constant between consecutive split distances (it changes just below each) and does
+  // not grow with delta, so the deltas giving `count` form one range [lo, hi): the edges are the
+  // tree's own delta and the distinct split distances, ascending.
+  std::vector<double> edges = split_distances(categories);
+  edges.push_back(categories.delta);
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  std::size_t first = edges.size(), last = edges.size();
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    if (edges[i] < categories.delta || count_at(categories, edges[i]) != count) continue;
+    if (first == edges.size()) first = i;
+    last = i;
   }
-  return -1.0;
+  if (first == edges.size()) return -1.0;
+  // The middle of the range, so a delta printed to a few digits still gives the count; above the
+  // largest split distance (one category) the range is open: 1.1 times its lower edge.
+  if (last + 1 == edges.size()) return 1.1 * edges[first];
+  return 0.5 * (edges[first] + edges[last + 1]);
 }
 
 }  // namespace semmap::places

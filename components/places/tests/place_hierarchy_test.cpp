@@ -113,5 +113,25 @@ TEST(PlaceHierarchy, DeltaForCategoryCountGivesThatCount) {
   EXPECT_LT(delta_for_category_count(fine, 25), 0.0);  // more categories than scans
 }
 
+TEST(PlaceHierarchy, DeltaForCategoryCountIsInsideItsRangeNotOnTheEdge) {
+  const auto d = two_groups(12);
+  const PlaceCategories fine = categorise_places(d, 1e-6);
+  const std::vector<double> splits = split_distances(fine);
+  ASSERT_GE(splits.size(), 2u);
+  // One category: above the root's split, with room; two: strictly between the two largest splits,
+  // so the delta rounded to 4 digits (relative 5e-5, far less than the gap) still gives the count.
+  EXPECT_GT(delta_for_category_count(fine, 1), splits[0] * 1.05);
+  for (int count = 1; count <= 4; ++count) {
+    const double delta = delta_for_category_count(fine, count);
+    if (delta < 0) continue;
+    for (double factor : {1.0 - 5e-5, 1.0 + 5e-5}) {
+      EXPECT_EQ(cut_places(fine, delta * factor).category_count(), count) << count << " " << factor;
+    }
+  }
+  const double delta2 = delta_for_category_count(fine, 2);
+  EXPECT_GT(delta2, splits[1]);
+  EXPECT_LT(delta2, splits[0]);
+}
+
 }  // namespace
 }  // namespace semmap::places

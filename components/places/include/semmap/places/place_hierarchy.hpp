@@ -52,8 +52,9 @@ PlaceCategories cut_places(const PlaceCategories& categories, double delta);
 // categories (when the distances are distinct and each child's split is not larger than its parent's).
 std::vector<double> split_distances(const PlaceCategories& categories);
 
-// The delta that gives `count` categories with this tree, or none (-1) when no delta in
-// [categories.delta, inf) does.
+// A delta that gives `count` categories with this tree: the middle of the range of such deltas
+// (1.1 times its lower edge when the range is open above, i.e. for one category), so that it keeps
+// the count when printed to 6 significant digits; -1 when no delta in [categories.delta, inf) does.
 double delta_for_category_count(const PlaceCategories& categories, int count);
 
 }  // namespace semmap::places
