@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -16,10 +17,14 @@ namespace semmap::places {
 
 std::optional<OptionError> NdtHistogramOptions::Validate() const {
   if (auto e = require_positive("cell_m", cell_m)) return e;
+  if (!std::isfinite(cell_m)) return OptionError{"cell_m", "must be a finite number (got " + std::to_string(cell_m) + ")"};
   if (min_points_per_cell < 4) {
     return OptionError{"min_points_per_cell",
                        "must be >= 4: a covariance needs more points than dimensions (got " +
                            std::to_string(min_points_per_cell) + ")"};
+  }
+  if (!std::isfinite(linear_ratio) || !std::isfinite(planar_ratio)) {
+    return OptionError{std::isfinite(linear_ratio) ? "planar_ratio" : "linear_ratio", "must be a finite number"};
   }
   if (linear_ratio <= 1.0) return OptionError{"linear_ratio", "must be > 1 (got " + std::to_string(linear_ratio) + ")"};
   if (planar_ratio <= 1.0) return OptionError{"planar_ratio", "must be > 1 (got " + std::to_string(planar_ratio) + ")"};
@@ -32,6 +37,7 @@ std::optional<OptionError> NdtHistogramOptions::Validate() const {
   if (auto e = require_positive("planar_elevation_rings", planar_elevation_rings)) return e;
   if (auto e = require_in_range("cap_elevation_deg", cap_elevation_deg, 1e-6, 90.0)) return e;
   if (auto e = require_positive("spherical_bins", spherical_bins)) return e;
+  if (auto e = require_in_range("perpendicular_tie_ratio", perpendicular_tie_ratio, 0.0, 1.0)) return e;
   for (std::size_t i = 0; i < range_limits_m.size(); ++i) {
     if (!(range_limits_m[i] > 0.0) || (i > 0 && !(range_limits_m[i] > range_limits_m[i - 1]))) {
       return OptionError{"range_limits_m", "must be positive and increasing (entry " + std::to_string(i) + " is " +
@@ -48,10 +54,13 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kWallElevationRad = 30.0 * kPi / 180.0;
 constexpr int kAzimuthModeBins = 180;  // 1 degree: the resolution of the dominant direction
 constexpr int kAzimuthModeSmoothing = 3;  // +-3 degrees: normals of one wall scatter by a few degrees
+// A rival direction counts as perpendicular to the mode within 90 +- 20 degrees.
+constexpr int kPerpendicularSlackBins = 20;
 
 struct ClassifiedCell {
   enum class Shape { kLinear, kPlanar, kSpherical } shape = Shape::kSpherical;
   int band = 0;
+  double range_m = 0.0;                                // of the cell's mean from the sensor
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // planar only, z >= 0
   double planarity_log = 0.0;                          // spherical only: log(lambda2 / lambda1)
 };
@@ -84,6 +93,7 @@ std::vector<ClassifiedCell> classified_cells(const PointCloud& scan_sensor, cons
     const Eigen::Vector3d l = solver.eigenvalues().cwiseMax(0.0);
     ClassifiedCell c;
     const double range_m = (cell.mean - origin).norm();
+    c.range_m = range_m;
     c.band = static_cast<int>(std::upper_bound(options.range_limits_m.begin(), options.range_limits_m.end(), range_m) -
                               options.range_limits_m.begin());
     if (l(2) > options.linear_ratio * l(1)) {
@@ -128,10 +138,28 @@ double wrap_mod_pi(double a) {
   return a < 0 ? a + kPi : a;
 }
 
+// Mean range of the wall cells within the refine window of `centre_rad` (mod 180 degrees).
+double mean_wall_range_near(const std::vector<ClassifiedCell>& cells, double centre_rad) {
+  double sum = 0.0;
+  int count = 0;
+  for (const ClassifiedCell& c : cells) {
+    if (!is_wall(c) || std::abs(std::remainder(azimuth_mod_pi(c.normal) - centre_rad, kPi)) > kRefineWindowRad) continue;
+    sum += c.range_m;
+    ++count;
+  }
+  return count > 0 ? sum / count : std::numeric_limits<double>::infinity();
+}
+
 // The dominant wall direction: mode of the wall normals' azimuth modulo 180 degrees in a 1 degree
 // histogram smoothed over +-3 degrees, refined to the mean azimuth inside the winning window (so
 // it does not depend on how a wall's normals straddle a bin edge). nullopt without wall cells.
-std::optional<double> dominant_wall_azimuth(const std::vector<ClassifiedCell>& cells) {
+//
+// Near-ties: where two wall directions about 90 degrees apart hold nearly as many cells (an aisle
+// end, a corner, a hall walled on two sides), the larger count alone flips between neighbouring
+// scans, and with it which walls land in sector 0. When the strongest direction 90 +- 20 degrees
+// from the mode holds at least tie_ratio of the mode's count, a rule that does not depend on the
+// heading decides: the direction whose walls are nearer the sensor on average (docs/methods/places.md).
+std::optional<double> dominant_wall_azimuth(const std::vector<ClassifiedCell>& cells, double tie_ratio) {
   std::array<double, kAzimuthModeBins> azimuth_counts{};
   int walls = 0;
   for (const ClassifiedCell& c : cells) {
@@ -141,19 +169,29 @@ std::optional<double> dominant_wall_azimuth(const std::vector<ClassifiedCell>& c
     azimuth_counts[static_cast<std::size_t>(b)] += 1.0;
   }
   if (walls == 0) return std::nullopt;
+  std::array<double, kAzimuthModeBins> smoothed{};
   int best_bin = 0;
-  double best = -1.0;
   for (int b = 0; b < kAzimuthModeBins; ++b) {
-    double sum = 0.0;
     for (int d = -kAzimuthModeSmoothing; d <= kAzimuthModeSmoothing; ++d) {
-      sum += azimuth_counts[static_cast<std::size_t>((b + d + kAzimuthModeBins) % kAzimuthModeBins)];
+      smoothed[static_cast<std::size_t>(b)] += azimuth_counts[static_cast<std::size_t>((b + d + kAzimuthModeBins) % kAzimuthModeBins)];
     }
-    if (sum > best) {
-      best = sum;
-      best_bin = b;
+    if (smoothed[static_cast<std::size_t>(b)] > smoothed[static_cast<std::size_t>(best_bin)]) best_bin = b;
+  }
+  const auto mode_of = [](int bin) { return (bin + 0.5) * kPi / kAzimuthModeBins; };
+  double mode_rad = mode_of(best_bin);
+  if (tie_ratio > 0.0) {
+    // The strongest direction roughly perpendicular to the mode.
+    int rival_bin = -1;
+    for (int b = 0; b < kAzimuthModeBins; ++b) {
+      const int apart = std::abs(b - best_bin);
+      if (std::min(apart, kAzimuthModeBins - apart) < kAzimuthModeBins / 2 - kPerpendicularSlackBins) continue;
+      if (rival_bin < 0 || smoothed[static_cast<std::size_t>(b)] > smoothed[static_cast<std::size_t>(rival_bin)]) rival_bin = b;
+    }
+    if (rival_bin >= 0 && smoothed[static_cast<std::size_t>(rival_bin)] >= tie_ratio * smoothed[static_cast<std::size_t>(best_bin)] &&
+        mean_wall_range_near(cells, mode_of(rival_bin)) < mean_wall_range_near(cells, mode_rad)) {
+      mode_rad = mode_of(rival_bin);
     }
   }
-  const double mode_rad = (best_bin + 0.5) * kPi / kAzimuthModeBins;
   return wrap_mod_pi(mode_rad + mean_offset_near(cells, mode_rad));
 }
 
@@ -182,7 +220,7 @@ NdtHistogram ndt_histogram(const PointCloud& scan_sensor, const NdtHistogramOpti
   // counts move by more than the default delta; docs/methods/places.md). Azimuths are then measured
   // in the turned frame, from the dominant direction refined there.
   double reference_rad = 0.0;  // azimuth of sector 0's centre in the frame of `cells`
-  if (const std::optional<double> dominant = dominant_wall_azimuth(cells)) {
+  if (const std::optional<double> dominant = dominant_wall_azimuth(cells, options.perpendicular_tie_ratio)) {
     cells = classified_cells(turned_about_sensor(scan_sensor, -*dominant), options);
     out.cells = static_cast<int>(cells.size());
     if (cells.empty()) return out;

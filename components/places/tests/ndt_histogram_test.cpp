@@ -80,6 +80,36 @@ TEST(NdtHistogram, PoleCellsAreLinear) {
   EXPECT_DOUBLE_EQ(h.bins(0), 1.0);  // linear bin of band 0 (the pole is 3 m away)
 }
 
+// A box of grid points filling (part of) one cell [3, 4) x [0, 1) x [0, 1): 9 x 9 points over 0.8 m
+// and `z_points` over `z_extent_m`.
+PointCloud box(int z_points, double z_extent_m) {
+  PointCloud c;
+  for (int i = 0; i < 9; ++i) {
+    for (int j = 0; j < 9; ++j) {
+      for (int k = 0; k < z_points; ++k) {
+        c.points.emplace_back(3.1f + 0.1f * static_cast<float>(i), 0.1f + 0.1f * static_cast<float>(j),
+                              0.1f + static_cast<float>(z_extent_m * k / std::max(1, z_points - 1)));
+      }
+    }
+  }
+  return c;
+}
+
+TEST(NdtHistogram, SphericalCellsAreBinnedByHowCloseToPlanarTheyAre) {
+  // A cube of points: l1 = l2 = l3, log(l2 / l1) = 0: the first spherical bin of band 0.
+  const NdtHistogram cube = ndt_histogram(box(9, 0.8));
+  ASSERT_EQ(cube.cells, 1);
+  EXPECT_EQ(cube.spherical, 1);
+  EXPECT_DOUBLE_EQ(cube.bins(1 + 37 + 0), 1.0);
+  // Flattened: n evenly spaced points over L have variance L^2 (n + 1) / (12 (n - 1)); x and y:
+  // 0.64 * 10 / 96, z (3 points over 0.25 m): 0.0625 * 4 / 24; l2 / l1 = 6.4, below the planar 50:
+  // spherical, bin floor(log 6.4 / (log 50 / 10)) = 4.
+  const NdtHistogram flat = ndt_histogram(box(3, 0.25));
+  ASSERT_EQ(flat.cells, 1);
+  EXPECT_EQ(flat.spherical, 1);
+  EXPECT_DOUBLE_EQ(flat.bins(1 + 37 + 4), 1.0);
+}
+
 TEST(NdtHistogram, RangeBandsSeparateNearAndFarWalls) {
   PointCloud near_wall, far_wall;
   testing::add_plane(near_wall, {3, -1, -1}, {0, 2, 0}, {0, 0, 2});
@@ -147,6 +177,26 @@ TEST(NdtHistogram, AisleEndTurnedThroughAllHeadingsStaysWithinHalfTheDefaultDelt
     }
     EXPECT_GT(worst, 0.0);  // the turned scans are really different point sets
   }
+}
+
+TEST(NdtHistogram, NearTieOfPerpendicularWallsGoesToTheNearerOnesWhateverTheHeading) {
+  // A corner: a wall 2.5 m to the side (normal along y) and one as large 6.5 m ahead (normal
+  // along x). The counts are close, so the nearer wall's direction is dominant at every heading.
+  PointCloud corner;
+  testing::add_plane(corner, {-5.7, 2.5, -1.2}, {12.2, 0, 0}, {0, 0, 4});
+  testing::add_plane(corner, {6.5, -5.7, -1.2}, {0, 12.2, 0}, {0, 0, 4});
+  NdtHistogramOptions count_only;
+  count_only.perpendicular_tie_ratio = 0.0;
+  int far_wall_wins_by_count = 0;
+  for (int yaw_deg = 0; yaw_deg < 180; yaw_deg += 10) {
+    const double nearer_rad = M_PI / 2 + yaw_deg * M_PI / 180;
+    const NdtHistogram h = ndt_histogram(rotated(corner, yaw_deg * M_PI / 180));
+    EXPECT_LT(std::abs(std::remainder(h.dominant_azimuth_rad - nearer_rad, M_PI)), 2 * M_PI / 180)
+        << yaw_deg << " deg";  // the refined direction: within 2 degrees
+    const NdtHistogram by_count = ndt_histogram(rotated(corner, yaw_deg * M_PI / 180), count_only);
+    if (std::abs(std::remainder(by_count.dominant_azimuth_rad - nearer_rad, M_PI)) > M_PI / 4) ++far_wall_wins_by_count;
+  }
+  EXPECT_GT(far_wall_wins_by_count, 0);  // without the rule the choice does depend on the heading
 }
 
 TEST(NdtHistogram, DistanceRejectsDescriptorsOfDifferentSizes) {

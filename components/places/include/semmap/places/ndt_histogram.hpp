@@ -35,6 +35,10 @@ struct NdtHistogramOptions {
   double cap_elevation_deg = 75.0;     // normals steeper than this (floors, ceilings): one bin
   int spherical_bins = 10;             // bins of log(lambda2 / lambda1) in [0, log(planar_ratio))
   std::vector<double> range_limits_m = {5.0, 10.0};  // m, band edges (ORU: 5 and 10: three bands)
+  // A wall direction 90 +- 20 degrees from the most frequent one, holding at least this share of
+  // its cells, is a near-tie: the direction with the nearer walls is taken as dominant, so that the
+  // choice does not flip with the heading (0: off; 0.3 measured on the simulator, docs/methods/places.md).
+  double perpendicular_tie_ratio = 0.3;
 
   std::optional<OptionError> Validate() const;
 
