@@ -56,8 +56,30 @@ TEST(PlacesSystem, CategorisesTheSimulatorsScansUnderTheLauncher) {
   ASSERT_EQ(recorded["scans"].size(), places["scans"].size());
   for (std::size_t i = 0; i < places["scans"].size(); ++i) {
     EXPECT_EQ(recorded["scans"][i]["category"], places["scans"][i]["category"]) << i;
+    // The component names scans as the recorder does: seq and stamp.
+    EXPECT_EQ(recorded["scans"][i]["seq"], places["scans"][i]["seq"]) << i;
+    EXPECT_EQ(recorded["scans"][i]["stamp_ns"], places["scans"][i]["stamp_ns"]) << i;
   }
   EXPECT_FALSE(csv_rows(dir + "/recorded/robot1/places.csv").empty());
+  std::filesystem::remove_all(dir);
+}
+
+TEST(PlacesSystem, NonFiniteOrHugeParamsAreRefusedAtConfigure) {
+  const std::string dir = make_temp_dir("places_params");
+  // .inf, .nan and 1e400 the config reader refuses as numbers; 1e300 and 1e12 s are finite but
+  // would overflow a clock duration: the component's own cap.
+  for (const std::string& params : {std::string("{delta: .inf}"), std::string("{delta: .nan}"), std::string("{cell_m: 1e400}"),
+                                    std::string("{period_s: .inf}"), std::string("{period_s: 1e300}"),
+                                    std::string("{period_s: 1e12}")}) {
+    write_file(dir + "/c.yaml", "robots:\n  - id: r1\n    components:\n      - type: places\n        params: " + params + "\n");
+    LaunchedProcess check({launcher_path(), "--check", dir + "/c.yaml"}, unique_domain_id(), dir + "/check.log");
+    EXPECT_EQ(check.wait(30s), 2) << params << ": " << check.log();
+    const std::string key = params.substr(1, params.find(':') - 1);
+    const bool named = check.log().find("params." + key + ": must be") != std::string::npos ||
+                       check.log().find("params." + key + ": expected a number") != std::string::npos ||
+                       check.log().find("params." + key + ": value out of range") != std::string::npos;
+    EXPECT_TRUE(named) << params << ": " << check.log();
+  }
   std::filesystem::remove_all(dir);
 }
 

@@ -1,8 +1,9 @@
 // The places component. In: semmap/scans (every scan_every-th scan of the component's robot). Each
-// kept scan's NDT histogram is computed on arrival (about 1.5 ms); at most every period_s, when new
+// kept scan's NDT histogram is computed on arrival, on the reader's thread (about 3 ms, two NDT
+// grids; cheap next to the 100 ms between scans, so not queued); at most every period_s, when new
 // scans came, all of them are categorised again (hierarchical k-means++ at delta). Out:
-// semmap/places (PlaceCategories, map-like), published when the categorisation changes; on stop,
-// out_dir/places.json and dendrogram.png when out_dir is given.
+// semmap/places (PlaceCategories, map-like), published after every run (each lists every scan); on
+// stop, out_dir/places.json and dendrogram.png when out_dir is given and a scan came.
 #include "places_node.hpp"
 
 #include <semmap/msg/PlaceCategoriesPubSubTypes.h>
@@ -10,6 +11,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <filesystem>
 #include <fstream>
@@ -35,16 +37,26 @@ struct ScanDescriptor {
   Eigen::VectorXd bins;
 };
 
+constexpr double kMaxPeriodS = 86400.0;
+
+std::optional<OptionError> require_finite(const std::string& field, double value) {
+  if (std::isfinite(value)) return std::nullopt;
+  return OptionError{field, "must be a finite number (got " + format_number(value) + ")"};
+}
+
 class PlacesNode : public runtime::Component {
  public:
   void configure(const config::Node& params) override {
     delta_ = params.optional("delta", delta_);
     params.check(require_positive("delta", delta_));
+    params.check(require_finite("delta", delta_));
     options_.cell_m = params.optional("cell_m", options_.cell_m);
     options_.min_points_per_cell = params.optional("min_points_per_cell", options_.min_points_per_cell);
     params.check(options_.Validate());
     period_s_ = params.optional("period_s", period_s_);
-    params.check(require_non_negative("period_s", period_s_));
+    // Capped at a day: far above any useful period, and far below where turning the seconds into
+    // clock ticks overflows (about 9.2e9 s in nanoseconds).
+    params.check(require_in_range("period_s", period_s_, 0.0, kMaxPeriodS));
     scan_every_ = params.optional("scan_every", scan_every_);
     params.check(require_positive("scan_every", scan_every_));
     if (params.has("out_dir")) out_dir_ = params.resolve_path(params.required<std::string>("out_dir"));
@@ -58,6 +70,7 @@ class PlacesNode : public runtime::Component {
         context.participant, runtime::topics::kScans,
         [this](const msg::PointCloud& m) {
           counters_.samples_in++;
+          if (failed_) return;  // the worker has ended: keep nothing it would never categorise
           if (received_++ % static_cast<std::uint64_t>(scan_every_) != 0) return;
           const PointCloud cloud = runtime::from_msg(m);
           ScanDescriptor d{cloud.seq, cloud.stamp_ns, ndt_histogram(cloud, options_).bins};
@@ -101,14 +114,20 @@ class PlacesNode : public runtime::Component {
       }
       if (!out_dir_.empty() && last_) {
         std::filesystem::create_directories(out_dir_);
-        std::vector<std::string> names;
-        for (const ScanDescriptor& d : last_scans_) names.push_back("seq " + std::to_string(d.seq));
-        std::ofstream out(out_dir_ + "/places.json");
-        out << places_json(*last_, names, options_) << "\n";
+        std::vector<ScanStamp> stamps;
+        for (const ScanDescriptor& d : last_scans_) stamps.push_back({d.seq, d.stamp_ns});
+        const std::string json_path = out_dir_ + "/places.json";
+        std::ofstream out(json_path);
+        out << places_json(*last_, stamps, options_) << "\n";
+        out.close();
+        if (!out) throw std::runtime_error(json_path + ": cannot write");
         write_dendrogram_png(out_dir_ + "/dendrogram.png", *last_);
         context_->logger.info("wrote places.json and dendrogram.png to " + out_dir_);
+      } else if (!out_dir_.empty()) {
+        context_->logger.info("no scan came: nothing written to " + out_dir_);
       }
     } catch (const std::exception& e) {
+      failed_ = true;
       report_failure(std::string("places: ") + e.what());
     }
   }
@@ -170,6 +189,7 @@ class PlacesNode : public runtime::Component {
   bool dirty_ = false;
   bool stopping_ = false;
   std::uint64_t received_ = 0;  // the reader's thread only
+  std::atomic<bool> failed_{false};
   std::optional<PlaceCategories> last_;
   std::vector<ScanDescriptor> last_scans_;
   std::unique_ptr<runtime::Reader<msg::PointCloudPubSubType>> scans_reader_;

@@ -10,29 +10,41 @@
 
 namespace semmap::places {
 
-std::string places_json(const PlaceCategories& categories, const std::vector<std::string>& scan_files,
-                        const NdtHistogramOptions& options) {
-  if (scan_files.size() != categories.category_of_scan.size()) {
-    throw std::invalid_argument("places_json: " + std::to_string(scan_files.size()) + " file names for " +
+namespace {
+
+// places.json with each scan's identity fields given by `scan_fields(i)`.
+template <class ScanFields>
+std::string places_json_with(const PlaceCategories& categories, std::size_t scan_count, const NdtHistogramOptions& options,
+                             const ScanFields& scan_fields) {
+  if (scan_count != categories.category_of_scan.size()) {
+    throw std::invalid_argument("places_json: " + std::to_string(scan_count) + " scan names for " +
                                 std::to_string(categories.category_of_scan.size()) + " scans");
   }
   nlohmann::ordered_json out;
   out["delta"] = categories.delta;
+  // Every descriptor option, so that a places.json says how its descriptors were made.
   out["descriptor"] = {{"kind", "ndt_histogram"},
                        {"cell_m", options.cell_m},
+                       {"min_points_per_cell", options.min_points_per_cell},
                        {"linear_ratio", options.linear_ratio},
                        {"planar_ratio", options.planar_ratio},
+                       {"planar_azimuth_bins", options.planar_azimuth_bins},
+                       {"planar_elevation_rings", options.planar_elevation_rings},
+                       {"cap_elevation_deg", options.cap_elevation_deg},
+                       {"spherical_bins", options.spherical_bins},
                        {"range_limits_m", options.range_limits_m},
+                       {"perpendicular_tie_ratio", options.perpendicular_tie_ratio},
                        {"bins", options.size()}};
   out["category_count"] = categories.category_count();
   nlohmann::ordered_json sizes = nlohmann::ordered_json::array();
   for (int leaf : categories.leaf_of_category) sizes.push_back(categories.nodes[static_cast<std::size_t>(leaf)].scans.size());
   out["category_sizes"] = sizes;
   out["scans"] = nlohmann::ordered_json::array();
-  for (std::size_t i = 0; i < scan_files.size(); ++i) {
-    out["scans"].push_back({{"file", scan_files[i]},
-                            {"category", categories.category_of_scan[i]},
-                            {"path", categories.path_of_scan[i]}});
+  for (std::size_t i = 0; i < scan_count; ++i) {
+    nlohmann::ordered_json scan = scan_fields(i);
+    scan["category"] = categories.category_of_scan[i];
+    scan["path"] = categories.path_of_scan[i];
+    out["scans"].push_back(std::move(scan));
   }
   out["nodes"] = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < categories.nodes.size(); ++i) {
@@ -46,6 +58,21 @@ std::string places_json(const PlaceCategories& categories, const std::vector<std
                             {"category", n.category}});
   }
   return out.dump(1);
+}
+
+}  // namespace
+
+std::string places_json(const PlaceCategories& categories, const std::vector<std::string>& scan_files,
+                        const NdtHistogramOptions& options) {
+  return places_json_with(categories, scan_files.size(), options,
+                          [&](std::size_t i) { return nlohmann::ordered_json{{"file", scan_files[i]}}; });
+}
+
+std::string places_json(const PlaceCategories& categories, const std::vector<ScanStamp>& scans,
+                        const NdtHistogramOptions& options) {
+  return places_json_with(categories, scans.size(), options, [&](std::size_t i) {
+    return nlohmann::ordered_json{{"seq", scans[i].seq}, {"stamp_ns", scans[i].stamp_ns}};
+  });
 }
 
 Eigen::Vector3i category_colour_bgr(int category) {

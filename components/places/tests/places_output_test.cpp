@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <filesystem>
 #include <unistd.h>
 
@@ -35,6 +37,22 @@ TEST(PlacesOutput, JsonHoldsEachScansCategoryAndPath) {
   EXPECT_THROW(places_json(c, {"a.pcd"}, {}), std::invalid_argument);
 }
 
+TEST(PlacesOutput, StreamJsonNamesScansBySeqAndStampAndHoldsEveryDescriptorOption) {
+  const PlaceCategories c = three_scans();
+  NdtHistogramOptions o;
+  o.cap_elevation_deg = 70;
+  const auto j = nlohmann::json::parse(places_json(c, std::vector<ScanStamp>{{7, 700}, {8, 800}, {9, 900}}, o));
+  ASSERT_EQ(j["scans"].size(), 3u);
+  EXPECT_EQ(j["scans"][1]["seq"], 8);
+  EXPECT_EQ(j["scans"][1]["stamp_ns"], 800);
+  EXPECT_FALSE(j["scans"][1].contains("file"));
+  EXPECT_EQ(j["descriptor"]["cap_elevation_deg"], 70.0);
+  for (const char* key : {"cell_m", "min_points_per_cell", "linear_ratio", "planar_ratio", "planar_azimuth_bins",
+                          "planar_elevation_rings", "spherical_bins", "range_limits_m", "perpendicular_tie_ratio", "bins"}) {
+    EXPECT_TRUE(j["descriptor"].contains(key)) << key;
+  }
+}
+
 TEST(PlacesOutput, ImagesAreWrittenAndUnwritablePathsThrow) {
   const std::string dir = temp_dir();
   const PlaceCategories c = three_scans();
@@ -56,6 +74,18 @@ TEST(PlacesOutput, ImagesAreWrittenAndUnwritablePathsThrow) {
   ASSERT_FALSE(over_map.empty());
   EXPECT_EQ(over_map.cols, 420);
   EXPECT_EQ(over_map.rows, 20 + 20 + 190);  // margins + 10 m at 19 px/m
+  // A map with its origin away from zero and turned by 90 degrees: a scan at grid-frame (5, 2) m is
+  // drawn 5 m right of and 2 m above the image's lower-left map corner (19 px/m, 20 px margins).
+  map.origin_x_m = 100;
+  map.origin_y_m = 50;
+  map.origin_yaw_rad = M_PI / 2;
+  const Eigen::Vector2d at_5_2(100 - 2, 50 + 5);  // origin + R(90 deg) (5, 2)
+  write_positions_png(dir + "/turned_map.png", c, {at_5_2, std::nullopt, std::nullopt}, 420, &map);
+  const cv::Mat turned = cv::imread(dir + "/turned_map.png");
+  ASSERT_EQ(turned.rows, 230);
+  const cv::Vec3b dot = turned.at<cv::Vec3b>(230 - 20 - 2 * 19, 20 + 5 * 19);
+  const Eigen::Vector3i expected = category_colour_bgr(c.category_of_scan[0]);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(dot[k], expected(k), 2) << k;  // PNG is lossless; 2 for the rounding
   write_dendrogram_png(dir + "/empty.png", categorise_places({}, 0.1));  // "no scans", not a crash
   EXPECT_FALSE(cv::imread(dir + "/empty.png").empty());
   std::filesystem::remove_all(dir);

@@ -4,6 +4,7 @@
 // simulator's robotK/places.csv) it also prints the adjusted Rand index against each label column.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,11 +12,12 @@
 #include <map>
 #include <optional>
 #include <set>
-#include <sstream>
+#include <string_view>
 
 #include "cloud_input.hpp"
 #include "semmap/core/io_error.hpp"
 #include "semmap/core/map_server.hpp"
+#include "semmap/core/text_fields.hpp"
 #include "semmap/core/tum.hpp"
 #include "semmap/places/ndt_histogram.hpp"
 #include "semmap/places/place_hierarchy.hpp"
@@ -36,14 +38,25 @@ struct PlacesArgs {
   places::NdtHistogramOptions options;
 };
 
-// The scan's sequence number: its file name's stem when that is a number (the simulator's and
-// the recorder's NNNNNN.pcd), else its position in the list.
-std::uint64_t scan_seq(const std::string& file, std::size_t index) {
-  const std::string stem = fs::path(file).stem().string();
-  if (!stem.empty() && std::all_of(stem.begin(), stem.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-    return std::stoull(stem);
+// The scan's sequence number: its file name's stem when that is a whole number (the simulator's and
+// the recorder's NNNNNN.pcd), else none: --poses and --labels then cannot place it.
+std::optional<std::uint64_t> scan_seq(const std::string& file) {
+  std::uint64_t seq = 0;
+  if (text::parse_unsigned(fs::path(file).stem().string(), seq)) return seq;
+  return std::nullopt;
+}
+
+// Fields of one CSV line, trimmed (so a CRLF file reads as an LF one); "a,b," has three fields.
+std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> out;
+  std::string_view rest(line);
+  while (true) {
+    const std::size_t comma = rest.find(',');
+    out.emplace_back(text::trim(rest.substr(0, comma)));
+    if (comma == std::string_view::npos) break;
+    rest.remove_prefix(comma + 1);
   }
-  return index;
+  return out;
 }
 
 // seq -> column -> label, from a CSV with a header naming a "seq" column (robotK/places.csv).
@@ -53,47 +66,47 @@ std::map<std::uint64_t, std::map<std::string, std::string>> read_labels(const st
   if (!in) throw std::invalid_argument(path + ": cannot open the labels file");
   std::string line;
   if (!std::getline(in, line)) throw ParseError(path, 1, "empty: expected a header such as seq,stamp_ns,region,aisle");
-  const auto split = [](const std::string& s) {
-    std::vector<std::string> out;
-    std::stringstream ss(s);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) out.push_back(cell);
-    return out;
-  };
-  const std::vector<std::string> header = split(line);
+  const std::vector<std::string> header = csv_fields(line);
   const auto seq_it = std::find(header.begin(), header.end(), "seq");
   if (seq_it == header.end()) throw ParseError(path, 1, "the header has no \"seq\" column");
   const std::size_t seq_col = static_cast<std::size_t>(seq_it - header.begin());
-  for (const std::string& h : header) {
-    if (h != "seq" && h != "stamp_ns") columns.push_back(h);
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    if (header[i].empty()) throw ParseError(path, 1, "column " + std::to_string(i + 1) + " has no name");
+    if (std::find(header.begin(), header.begin() + static_cast<std::ptrdiff_t>(i), header[i]) != header.begin() + static_cast<std::ptrdiff_t>(i)) {
+      throw ParseError(path, 1, "column \"" + header[i] + "\" appears twice");
+    }
+    if (header[i] != "seq" && header[i] != "stamp_ns") columns.push_back(header[i]);
   }
   std::map<std::uint64_t, std::map<std::string, std::string>> out;
   int line_no = 1;
   while (std::getline(in, line)) {
     ++line_no;
-    if (line.empty()) continue;
-    const std::vector<std::string> cells = split(line);
+    if (text::trim(line).empty()) continue;
+    const std::vector<std::string> cells = csv_fields(line);
     if (cells.size() != header.size()) {
       throw ParseError(path, line_no, std::to_string(cells.size()) + " fields, the header has " + std::to_string(header.size()));
     }
     std::uint64_t seq = 0;
-    try {
-      seq = std::stoull(cells[seq_col]);
-    } catch (const std::exception&) {
-      throw ParseError(path, line_no, "seq \"" + cells[seq_col] + "\" is not a number");
+    if (!text::parse_unsigned(cells[seq_col], seq)) {
+      throw ParseError(path, line_no, "seq \"" + cells[seq_col] + "\" is not a whole number >= 0");
     }
-    for (std::size_t i = 0; i < header.size(); ++i) out[seq][header[i]] = cells[i];
+    if (out.count(seq)) throw ParseError(path, line_no, "seq " + cells[seq_col] + " appears twice");
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (cells[i].empty()) throw ParseError(path, line_no, header[i] + " is empty");
+      out[seq][header[i]] = cells[i];
+    }
   }
   return out;
 }
 
 void evaluate(const places::PlaceCategories& at_delta, const std::vector<Eigen::VectorXd>& descriptors,
-              const std::vector<std::string>& files, const std::string& labels_csv) {
+              const std::vector<std::string>& files, const std::vector<std::uint64_t>& seqs,
+              const std::string& labels_csv) {
   std::vector<std::string> columns;
   const auto labels = read_labels(labels_csv, columns);
   std::vector<std::size_t> labelled;  // scans with a label row
   for (std::size_t i = 0; i < files.size(); ++i) {
-    if (labels.count(scan_seq(files[i], i))) labelled.push_back(i);
+    if (labels.count(seqs[i])) labelled.push_back(i);
   }
   std::printf("labels %s: %zu of %zu scans labelled\n", labels_csv.c_str(), labelled.size(), files.size());
   if (labelled.empty()) return;
@@ -107,31 +120,31 @@ void evaluate(const places::PlaceCategories& at_delta, const std::vector<Eigen::
   };
   for (const std::string& column : columns) {
     std::vector<std::string> names;
-    for (std::size_t i : labelled) names.push_back(labels.at(scan_seq(files[i], i)).at(column));
+    for (std::size_t i : labelled) names.push_back(labels.at(seqs[i]).at(column));
     const std::vector<int> truth = places::label_ids(names);
     const int k = static_cast<int>(std::set<int>(truth.begin(), truth.end()).size());
     std::printf("%s: %d labels;", column.c_str(), k);
-    std::printf(" ARI at delta %.4g (%d categories): %.3f;", at_delta.delta, at_delta.category_count(),
+    std::printf(" ARI at delta %.6g (%d categories): %.3f;", at_delta.delta, at_delta.category_count(),
                 places::adjusted_rand_index(restrict(at_delta), truth));
     const double delta_k = places::delta_for_category_count(tree, k);
     if (delta_k > 0) {
-      std::printf(" at delta %.4g (%d categories): %.3f\n", delta_k, k,
+      std::printf(" at delta %.6g (%d categories): %.3f\n", delta_k, k,
                   places::adjusted_rand_index(places::cut_places(tree, delta_k).category_of_scan, truth));
     } else {
       std::printf(" no delta gives %d categories\n", k);
     }
   }
-  std::printf("delta    categories");
+  std::printf("delta      categories");
   for (const std::string& column : columns) std::printf("  ARI(%s)", column.c_str());
   std::printf("\n");
   for (int k = 1; k <= 8; ++k) {
     const double delta_k = places::delta_for_category_count(tree, k);
     if (delta_k <= 0) continue;
     const places::PlaceCategories cut = places::cut_places(tree, delta_k);
-    std::printf("%-8.4g %10d", delta_k, cut.category_count());
+    std::printf("%-10.6g %10d", delta_k, cut.category_count());
     for (const std::string& column : columns) {
       std::vector<std::string> names;
-      for (std::size_t i : labelled) names.push_back(labels.at(scan_seq(files[i], i)).at(column));
+      for (std::size_t i : labelled) names.push_back(labels.at(seqs[i]).at(column));
       std::printf("  %*.3f", static_cast<int>(column.size()) + 5, places::adjusted_rand_index(cut.category_of_scan, places::label_ids(names)));
     }
     std::printf("\n");
@@ -139,8 +152,9 @@ void evaluate(const places::PlaceCategories& at_delta, const std::vector<Eigen::
 }
 
 int run_places(PlacesArgs args) {
-  if (!(args.delta > 0.0)) {
-    std::cerr << "semmap places: --delta: must be > 0 (got " << args.delta << "); smaller gives more categories\n";
+  if (!(args.delta > 0.0) || !std::isfinite(args.delta)) {
+    std::cerr << "semmap places: --delta: must be a finite number > 0 (got " << args.delta
+              << "); smaller gives more categories\n";
     return 2;
   }
   if (args.every < 1) {
@@ -148,7 +162,7 @@ int run_places(PlacesArgs args) {
     return 2;
   }
   if (auto e = args.options.Validate()) {
-    std::cerr << "semmap places: " << (e->field == "cell_m" ? "--cell" : e->field) << ": " << e->rule << "\n";
+    std::cerr << "semmap places: " << (e->field == "cell_m" ? "--cell" : e->field == "perpendicular_tie_ratio" ? "--tie-ratio" : e->field) << ": " << e->rule << "\n";
     return 2;
   }
   std::vector<std::string> files = args.scans;
@@ -176,6 +190,20 @@ int run_places(PlacesArgs args) {
   std::vector<std::string> kept;
   for (std::size_t i = 0; i < files.size(); i += static_cast<std::size_t>(args.every)) kept.push_back(files[i]);
   files = std::move(kept);
+  // Scan NNNNNN takes pose line NNNNNN and label row seq NNNNNN: names must be numbers for those.
+  std::vector<std::uint64_t> seqs;
+  if (!args.poses_tum.empty() || !args.labels_csv.empty()) {
+    for (const std::string& f : files) {
+      const std::optional<std::uint64_t> seq = scan_seq(f);
+      if (!seq) {
+        std::cerr << "semmap places: " << f << ": " << (args.poses_tum.empty() ? "--labels" : "--poses")
+                  << " needs scans named by their sequence number (NNNNNN.pcd, as the simulator and the recorder "
+                     "write them)\n";
+        return 2;
+      }
+      seqs.push_back(*seq);
+    }
+  }
 
   std::vector<Eigen::VectorXd> descriptors;
   descriptors.reserve(files.size());
@@ -220,7 +248,7 @@ int run_places(PlacesArgs args) {
     std::vector<std::optional<Eigen::Vector2d>> positions(files.size());
     std::size_t placed = 0;
     for (std::size_t i = 0; i < files.size(); ++i) {
-      const std::uint64_t seq = scan_seq(files[i], i);
+      const std::uint64_t seq = seqs[i];
       if (seq < poses.size()) {
         positions[i] = poses[seq].T_frame_body.translation().head<2>();
         ++placed;
@@ -235,14 +263,14 @@ int run_places(PlacesArgs args) {
     places::write_positions_png(args.out_dir + "/positions.png", categories, positions, 1200, map ? &*map : nullptr);
     wrote += ", positions.png";
   }
-  std::printf("%zu scans, %d categories at delta %.4g (sizes", files.size(), categories.category_count(), args.delta);
+  std::printf("%zu scans, %d categories at delta %.6g (sizes", files.size(), categories.category_count(), args.delta);
   for (int leaf : categories.leaf_of_category) std::printf(" %zu", categories.nodes[static_cast<std::size_t>(leaf)].scans.size());
   std::printf(")\n");
   std::printf("descriptors %.2f ms per scan, clustering %.1f ms", 1e3 * descriptor_s / static_cast<double>(files.size()),
               1e3 * cluster_s);
   if (without_cells > 0) std::printf("; %zu scans without NDT cells", without_cells);
   std::printf("\n");
-  if (!args.labels_csv.empty()) evaluate(categories, descriptors, files, args.labels_csv);
+  if (!args.labels_csv.empty()) evaluate(categories, descriptors, files, seqs, args.labels_csv);
   std::printf("wrote %s/%s\n", args.out_dir.c_str(), wrote.c_str());
   return 0;
 }
@@ -262,6 +290,10 @@ Tool add_places(CLI::App& app) {
   command->add_option("--labels", args->labels_csv, "ground-truth labels CSV with a seq column (the simulator's robotK/places.csv): prints adjusted Rand indices");
   command->add_option("--every", args->every, "use every N-th scan")->capture_default_str();
   command->add_option("--cell", args->options.cell_m, "NDT cell edge, m")->capture_default_str();
+  command->add_option("--tie-ratio", args->options.perpendicular_tie_ratio,
+                      "near-tie of two wall directions ~90 deg apart: the rival's share of the dominant one's cells "
+                      "from which the nearer walls decide (0: off)")
+      ->capture_default_str();
   return {command, [=] { return run_places(*args); }};
 }
 

@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <string_view>
 #include <system_error>
 
@@ -23,6 +24,14 @@ inline bool parse_finite(std::string_view word, double& value) {
   const char* end = word.data() + word.size();
   const auto [ptr, ec] = std::from_chars(word.data(), end, value);
   return ec == std::errc() && ptr == end && std::isfinite(value);
+}
+
+// A whole word of decimal digits (no sign, no blanks, no trailing characters) that fits in 64 bits.
+inline bool parse_unsigned(std::string_view word, std::uint64_t& value) {
+  if (word.empty() || word.front() < '0' || word.front() > '9') return false;
+  const char* end = word.data() + word.size();
+  const auto [ptr, ec] = std::from_chars(word.data(), end, value);
+  return ec == std::errc() && ptr == end;
 }
 
 }  // namespace semmap::text

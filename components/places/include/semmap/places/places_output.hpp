@@ -2,6 +2,7 @@
 // What `semmap places` writes (docs/formats.md, "Places"): places.json (per scan its file,
 // category and path in the hierarchy; the tree), dendrogram.png and, with poses, positions.png.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +17,16 @@ namespace semmap::places {
 
 // places.json text. scan_files: one name per scan, in the categorisation's order.
 std::string places_json(const PlaceCategories& categories, const std::vector<std::string>& scan_files,
+                        const NdtHistogramOptions& options);
+
+// A scan as the component knows it (from semmap/scans): its sequence number and stamp.
+struct ScanStamp {
+  std::uint64_t seq = 0;
+  std::int64_t stamp_ns = 0;
+};
+
+// The same, with "seq" and "stamp_ns" per scan instead of "file" (as the recorder writes semmap/places).
+std::string places_json(const PlaceCategories& categories, const std::vector<ScanStamp>& scans,
                         const NdtHistogramOptions& options);
 
 // The tree as an image: internal nodes at the height of their split distance, leaves at the bottom
