@@ -7,6 +7,7 @@
 
 #include "semmap/core/io_error.hpp"
 #include "semmap/core/kitti.hpp"
+#include "semmap/core/file_listing.hpp"
 #include "semmap/core/pcd.hpp"
 #include "semmap/core/ply.hpp"
 #include "semmap/core/tum.hpp"
@@ -19,14 +20,7 @@ namespace fs = std::filesystem;
 std::vector<std::string> files_with_extensions(const std::string& directory, const std::vector<std::string>& extensions) {
   std::error_code ec;
   if (!fs::is_directory(directory, ec)) throw ParseError(directory, 0, "not a directory");
-  std::vector<std::string> files;
-  for (const auto& entry : fs::directory_iterator(directory)) {
-    if (!entry.is_regular_file()) continue;
-    const std::string ext = entry.path().extension().string();
-    if (std::find(extensions.begin(), extensions.end(), ext) != extensions.end()) files.push_back(entry.path().string());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
+  return semmap::files_with_extensions(directory, extensions);
 }
 
 std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "semmap/core/file_listing.hpp"
 #include "semmap/core/io_error.hpp"
 #include "semmap/core/kitti.hpp"
 #include "semmap/core/pcd.hpp"
@@ -42,12 +43,7 @@ class SyntheticSource : public ScanSource {
 };
 
 std::vector<std::string> list_files(const std::string& directory, const std::string& extension) {
-  std::vector<std::string> files;
-  for (const auto& entry : std::filesystem::directory_iterator(directory)) {
-    if (entry.is_regular_file() && entry.path().extension() == extension) files.push_back(entry.path().string());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
+  return files_with_extensions(directory, {extension});
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <string_view>
 
 #include "cloud_input.hpp"
+#include "semmap/core/file_listing.hpp"
 #include "semmap/core/io_error.hpp"
 #include "semmap/core/map_server.hpp"
 #include "semmap/core/text_fields.hpp"
@@ -175,12 +176,7 @@ int run_places(PlacesArgs args) {
       std::cerr << "semmap places: --scans: " << args.scans_dir << " is not a folder\n";
       return 2;
     }
-    std::vector<std::string> found;
-    for (const auto& entry : fs::directory_iterator(args.scans_dir)) {
-      const std::string ext = entry.path().extension().string();
-      if (entry.is_regular_file() && (ext == ".pcd" || ext == ".ply")) found.push_back(entry.path().string());
-    }
-    std::sort(found.begin(), found.end());
+    const std::vector<std::string> found = files_with_extensions(args.scans_dir, {".pcd", ".ply"});
     files.insert(files.end(), found.begin(), found.end());
   }
   if (files.empty()) {
