@@ -19,9 +19,16 @@ launcher="$root/$build/bin/semmap-launch"
 [[ -x "$launcher" ]] || { echo "$0: no $launcher (build first)" >&2; exit 2; }
 [[ $(id -u) -eq 0 ]] || { echo "$0: needs root (network namespaces)" >&2; exit 2; }
 world="$root/config/worlds/coop_like.yaml"
-tag="wb$$"
+tag="wb$(( $$ % 100000 ))"
 work=$(mktemp -d /tmp/fleet_wire.XXXXXX)
-cleanup() { "$root/scripts/netns_hosts.sh" down "$tag" fleet robot1 robot2 >/dev/null 2>&1 || true; }
+pids=()
+cleanup() {
+  for pid in "${pids[@]}"; do kill -INT "$pid" 2>/dev/null || true; done
+  sleep 1
+  for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
+  pids=()
+  "$root/scripts/netns_hosts.sh" down "$tag" fleet robot1 robot2 >/dev/null 2>&1 || true
+}
 trap cleanup EXIT
 
 run_case() {
@@ -48,7 +55,7 @@ robots:
   - id: $robot
     components:
       - {type: sim, params: {world: $world, robot_index: $index, real_time_factor: 1, qos: lossless, wait_for_readers: 1, simulation: {duration_s: $seconds}}}
-      - {type: odometry, params: {wait_for_keyframe_readers: 2}}
+      - {type: odometry, params: {wait_for_keyframe_readers: 3}}  # both pose graphs and the fleet's recorder
       - {type: pose_graph}
 EOF
     index=$((index + 1))
@@ -57,6 +64,7 @@ EOF
   ip netns exec "$tag-fleet" $on_host "mount -t tmpfs tmpfs /dev/shm && exec $launcher $dir/fleet.yaml" \
     >"$dir/fleet.log" 2>&1 &
   local fleet_pid=$!
+  pids+=("$fleet_pid")
   sleep 1
   ip netns exec "$tag-robot1" $on_host "mount -t tmpfs tmpfs /dev/shm && exec $launcher $dir/robot1.yaml" \
     >"$dir/robot1.log" 2>&1 &
@@ -64,7 +72,9 @@ EOF
   ip netns exec "$tag-robot2" $on_host "mount -t tmpfs tmpfs /dev/shm && exec $launcher $dir/robot2.yaml" \
     >"$dir/robot2.log" 2>&1 &
   local r2=$!
-  wait $r1 $r2 || { echo "$0: a robot failed; logs in $dir" >&2; exit 1; }
+  pids+=("$r1" "$r2")
+  wait "$r1" || { echo "$0: robot1 failed; logs in $dir" >&2; exit 1; }
+  wait "$r2" || { echo "$0: robot2 failed; logs in $dir" >&2; exit 1; }
   sleep 2
   kill -INT $fleet_pid
   wait $fleet_pid || true
@@ -72,7 +82,10 @@ EOF
     local robot="robot$port" rx_bytes rx_packets
     read -r rx_bytes rx_packets < <(ip -s -n "$tag-switch" link show "port$port" | sed -n 4p | awk '{print $1, $2}')
     local keyframes
-    keyframes=$(( $(grep -c . "$dir/recorded/$robot/keyframes.tum" 2>/dev/null || echo 1) - 1 ))
+    keyframes=0
+    if [[ -s "$dir/recorded/$robot/keyframes.tum" ]]; then
+      keyframes=$(( $(grep -c . "$dir/recorded/$robot/keyframes.tum") - 1 ))  # less the header
+    fi
     printf '| %s | %s | %d | %d | %.1f | %d |\n' "$name" "$robot" "$keyframes" "$rx_packets" \
       "$(echo "$rx_bytes / $seconds / 1024" | bc -l)" "$rx_bytes"
   done

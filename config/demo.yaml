@@ -75,7 +75,7 @@ robots:
             - {id: robot1, T_fleet_robotmap: {x_m: 3, y_m: 2.775, z_m: 1.2, yaw_deg: 0}, people_frame: fleet}
             - {id: robot2, T_fleet_robotmap: {x_m: 3, y_m: 37.775, z_m: 1.2, yaw_deg: 0}, people_frame: fleet}
           map_period_s: 4
-          wait_for_keyframe_readers: 4   # the fleet's occupancy (and the two pose graphs, which drop them)
+          wait_for_keyframe_readers: 4   # its own keyframe reader, the fleet's occupancy and the two pose graphs (which drop them)
           out_dir: ../output/demo/map
       - name: occupancy
         type: occupancy
@@ -105,6 +105,7 @@ robots:
         type: places
         params:
           scan_every: 1           # the fleet's scans are its keyframes' clouds, about one per metre
+          cell_m: 2.0             # 2 m cells tell in-aisle from out-of-aisle better on coop_like (docs/methods/places.md)
           period_s: 5
           out_dir: ../output/demo/places
       - name: recorder

@@ -17,7 +17,7 @@ robots:
             - {id: robot1, T_fleet_robotmap: {x_m: 3, y_m: 2.775, z_m: 1.2, yaw_deg: 0}, people_frame: fleet}
             - {id: robot2, T_fleet_robotmap: {x_m: 3, y_m: 37.775, z_m: 1.2, yaw_deg: 0}, people_frame: fleet}
           map_period_s: 4
-          wait_for_keyframe_readers: 1   # the fleet's occupancy (robots' pose graphs count too)
+          wait_for_keyframe_readers: 2   # its own keyframe reader and the fleet's occupancy (robots' pose graphs count too)
           out_dir: ../output/fleet_server/map
       - name: occupancy
         type: occupancy

@@ -30,7 +30,7 @@ robots:
           robot_index: 0
           real_time_factor: 4     # 4x faster than real time
           qos: lossless
-          wait_for_readers: 2     # the recorder and the odometry, so no scan is lost at start-up
+          wait_for_readers: 3     # the recorder, the odometry and places, so no scan is lost at start-up
           simulation:
             duration_s: 20        # 200 scans at 10 Hz along the first aisle
       - name: odometry

@@ -5,8 +5,10 @@
 # set id: robot2 and robot_index: 1 (robot k drives the route forwards for even k, backwards for
 # odd k). Start the fleet server first: keyframes are not kept for late joiners (lossless,
 # VOLATILE), so the odometry waits for the fleet's readers (below) up to 30 s.
-# Several hosts: use the semmap_network profile with peers/interfaces (docs/dds.md); this file
-# keeps everything on this machine.
+# Several hosts: use the semmap_network profile with peers/interfaces (docs/dds.md) and run the
+# odometry in the launcher's process (drop `process: own`: an own-process component with
+# semmap_network did not receive scans in the multi-host test setup, docs/dds.md "Known limits");
+# this file keeps everything on this machine.
 dds:
   domain_id: 0            # $SEMMAP_DOMAIN_ID overrides
   profile: semmap_local

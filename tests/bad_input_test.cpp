@@ -197,5 +197,22 @@ TEST(BadInput, AFailingComponentIsReportedAndTheOthersKeepRunning) {
   fs::remove_all(dir);
 }
 
+TEST(BadInput, AComponentWhoseEndOfRunWritesFailIsReportedAsFailed) {
+  // The report writes its files when it stops; where it cannot, the run must not end as a success.
+  const std::string dir = make_temp_dir("stop_failure");
+  write_file(dir + "/not_a_dir", "a file where the report wants a directory\n");
+  write_file(dir + "/c.yaml",
+             "launch: {run_until_done: [r1/player], linger_s: 0.2}\n"
+             "robots:\n"
+             "  - id: r1\n    components:\n"
+             "      - {type: player, params: {rate_hz: 50, synthetic: {scan_count: 5, points_per_ring: 100}}}\n"
+             "      - {type: report, params: {out_dir: " + dir + "/not_a_dir/report}}\n");
+  const LauncherRun run = run_launcher({dir + "/c.yaml"}, dir);
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("ERROR r1/report: failed while stopping: report: "), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("not_a_dir"), std::string::npos) << run.output;
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace semmap::testing

@@ -84,18 +84,41 @@ class SimulatedHosts {
             "mount -t tmpfs tmpfs /dev/shm && exec " + launcher_path() + " " + config};
   }
 
-  // Frames the switch port of host index `port` received, by kind: {"packets", "mcast"}.
-  std::map<std::string, long> port_rx(int port) const {
+  // Packets the switch port of host index `port` received from that host.
+  long port_rx_packets(int port) const {
     const CommandResult stats = run_command("ip -s -n " + switch_ns() + " link show port" + std::to_string(port));
-    // Line 3 of `ip -s link show`: "RX: bytes packets errors dropped missed mcast", line 4 the numbers.
+    // Line 3 of `ip -s link show`: "RX: bytes packets ...", line 4 the numbers.
     std::istringstream lines(stats.out);
     std::string line;
     for (int i = 0; i < 4 && std::getline(lines, line); ++i) {
     }
     std::istringstream numbers(line);
-    long bytes = -1, packets = -1, errors = -1, dropped = -1, missed = -1, mcast = -1;
-    numbers >> bytes >> packets >> errors >> dropped >> missed >> mcast;
-    return {{"bytes", bytes}, {"packets", packets}, {"mcast", mcast}};
+    long bytes = -1, packets = -1;
+    numbers >> bytes >> packets;
+    return packets;
+  }
+
+  // IPv4 multicast plus broadcast packets the host has sent (its namespace's IpExt counters in
+  // /proc/net/netstat; a veth's own "mcast" statistic stays 0 whatever it carries).
+  long multicast_and_broadcast_sent(const std::string& host) const {
+    const CommandResult netstat = run_command("ip netns exec " + ns(host) + " cat /proc/net/netstat");
+    std::istringstream lines(netstat.out);
+    std::string names, values;
+    while (std::getline(lines, names)) {
+      if (names.rfind("IpExt:", 0) != 0 || !std::getline(lines, values)) continue;
+      std::istringstream name_fields(names), value_fields(values);
+      std::string name, value;
+      long total = 0;
+      int found = 0;
+      while (name_fields >> name && value_fields >> value) {
+        if (name == "OutMcastPkts" || name == "OutBcastPkts") {
+          total += std::stol(value);
+          ++found;
+        }
+      }
+      return found == 2 ? total : -1;
+    }
+    return -1;
   }
 
  private:
@@ -161,6 +184,11 @@ TEST(MultiHost, TwoRobotHostsAndAFleetHostBuildTheFleetMapOverUdpBetweenTheirOwn
   write_file(dir + "/robot1.yaml", robot_config(hosts, "robot1", 0));
   write_file(dir + "/robot2.yaml", robot_config(hosts, "robot2", 1));
 
+  std::map<std::string, long> multicast_before;
+  for (const std::string host : {"fleet", "robot1", "robot2"}) {
+    multicast_before[host] = hosts.multicast_and_broadcast_sent(host);
+    ASSERT_GE(multicast_before[host], 0) << "no IpExt counters in " << host << "'s /proc/net/netstat";
+  }
   const int domain = unique_domain_id();
   LaunchedProcess fleet(hosts.launch_on("fleet", dir + "/fleet.yaml"), domain, dir + "/fleet.log");
   {
@@ -195,12 +223,12 @@ TEST(MultiHost, TwoRobotHostsAndAFleetHostBuildTheFleetMapOverUdpBetweenTheirOwn
   EXPECT_TRUE(fs::exists(dir + "/recorded/fleet/occupancy.yaml")) << fleet.log();
   EXPECT_NE(fleet.log().find("robot1: "), std::string::npos) << fleet.log();
 
-  // Every frame went host to host as unicast: the switch saw traffic from each host, no multicast
-  // (IPv6 is off in the namespaces, so nothing else on them sends any).
-  for (int port = 0; port < 3; ++port) {
-    const auto rx = hosts.port_rx(port);
-    EXPECT_GT(rx.at("packets"), 0) << "port " << port;
-    EXPECT_EQ(rx.at("mcast"), 0) << "port " << port << " carried multicast";
+  // Every packet went host to host as unicast: the switch saw traffic from each host, and no host
+  // sent an IPv4 multicast or broadcast packet (IPv6 is off in the namespaces, so nothing else on
+  // them sends any; counted from before the first launcher started).
+  for (int port = 0; port < 3; ++port) EXPECT_GT(hosts.port_rx_packets(port), 0) << "port " << port;
+  for (const std::string host : {"fleet", "robot1", "robot2"}) {
+    EXPECT_EQ(hosts.multicast_and_broadcast_sent(host), multicast_before.at(host)) << host << " sent multicast";
   }
   std::filesystem::remove_all(dir);
 }

@@ -37,7 +37,10 @@ namespace {
 class ReportNode : public runtime::Component {
  public:
   void configure(const config::Node& params) override {
-    if (params.has("robot")) robot_ = params.required<std::string>("robot");
+    if (params.has("robot")) {
+      robot_ = params.required<std::string>("robot");
+      if (robot_.empty()) params.fail("robot", "must not be empty (leave it out for the component's own robot)");
+    }
     out_dir_ = params.resolve_path(params.required<std::string>("out_dir"));
     if (params.has("truth_world")) {
       const std::string path = params.resolve_path(params.required<std::string>("truth_world"));
@@ -123,13 +126,19 @@ class ReportNode : public runtime::Component {
     places_reader_.reset();
     truth_reader_.reset();
     std::lock_guard<std::mutex> lock(mutex_);
-    try {
-      std::optional<TruthScores> scores;
-      if (world_) {
+    if (context_ == nullptr) return;  // never started
+    std::optional<TruthScores> scores;
+    if (world_) {
+      // A scoring error costs the scores, not the images and summary.
+      try {
         if (const std::optional<Eigen::Isometry2d> T_world_map = map_in_world()) {
           scores = score_against_world(map_, *world_, *T_world_map);
         }
+      } catch (const std::exception& e) {
+        context_->logger.warn(std::string("no scores: ") + e.what());
       }
+    }
+    try {
       const std::vector<std::string> images = write_layer_images(out_dir_, map_);
       const std::string summary_path = out_dir_ + "/summary.json";
       std::ofstream out(summary_path);

@@ -106,6 +106,22 @@ TEST(TruthScores, AMapFrameMovedAwayFromTheWorldsIsPutBackByTWorldMap) {
   EXPECT_EQ(aligned.storage->on_structure, 0u);
 }
 
+TEST(TruthScores, GridInWorldMovesEveryCellCentreByTheTransform) {
+  OccupancyGrid grid;
+  grid.width = 7;
+  grid.height = 4;
+  grid.resolution_m = 0.25;
+  grid.origin_x_m = -1.0;
+  grid.origin_y_m = 2.0;
+  grid.origin_yaw_rad = 0.3;
+  grid.cells.assign(28, OccupancyGrid::kFree);
+  const Eigen::Isometry2d T = Eigen::Translation2d(5.0, -3.0) * Eigen::Rotation2Dd(1.1);
+  const OccupancyGrid moved = grid_in_world(grid, T);
+  for (const auto& [x, y] : {std::pair{0, 0}, {6, 0}, {0, 3}, {6, 3}, {3, 2}}) {
+    EXPECT_LT((moved.cell_centre_m(x, y) - T * grid.cell_centre_m(x, y)).norm(), 1e-12) << x << ", " << y;
+  }
+}
+
 TEST(TruthScores, SlotsTheMapHasNotSeenAreLeftOutOfTheSeenScore) {
   SemanticMap map = perfect_map(orkla());
   // Only the warehouse west of its middle slot mapped; detections there only.

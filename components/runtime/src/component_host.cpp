@@ -82,8 +82,16 @@ void ComponentHost::stop() {
   if (state == HostState::kRunning || state == HostState::kDone) {
     try {
       component_->stop();
-      state_ = HostState::kStopped;
-      context_.logger.info("stopped" + (component_->progress().empty() ? "" : " (" + component_->progress() + ")"));
+      if (auto failure = component_->failure()) {
+        // Its end-of-run work failed (e.g. out_dir files that could not be written): a failure,
+        // not a clean stop.
+        failure_message_ = "failed while stopping: " + *failure;
+        state_ = HostState::kFailed;
+        context_.logger.error(failure_message_);
+      } else {
+        state_ = HostState::kStopped;
+        context_.logger.info("stopped" + (component_->progress().empty() ? "" : " (" + component_->progress() + ")"));
+      }
     } catch (const std::exception& e) {
       failure_message_ = std::string("failed to stop: ") + e.what();
       state_ = HostState::kFailed;
