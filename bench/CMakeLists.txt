@@ -97,3 +97,9 @@ add_executable(security_bench security_bench.cpp)
 target_link_libraries(security_bench PRIVATE semmap::runtime)
 target_compile_definitions(security_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 semmap_target_defaults(security_bench)
+
+# Inter-robot alignment of two simulated robots mapped from their own starts (no common frame).
+add_executable(fleet_align_bench fleet_align_bench.cpp)
+target_link_libraries(fleet_align_bench PRIVATE semmap::fleet_align semmap::mapping semmap::sim)
+target_compile_definitions(fleet_align_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+semmap_target_defaults(fleet_align_bench)

@@ -11,27 +11,13 @@
 namespace semmap::pose_graph {
 namespace {
 
-double elapsed_ms(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
-
 std::uint64_t voxel_key(const Eigen::Vector3f& p, double voxel_m) {
   const auto index = [&](float v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / voxel_m)) + (1 << 20)) & 0x1FFFFF; };
   return index(p.x()) | index(p.y()) << 21 | index(p.z()) << 42;
 }
 
-// Fraction of the source's voxels that fall, after T_target_source, in a voxel the target occupies.
-double overlap_fraction(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& T_target_source,
-                        double voxel_m) {
-  std::unordered_set<std::uint64_t> occupied;
-  occupied.reserve(target.size());
-  for (const auto& p : target.points) occupied.insert(voxel_key(p, voxel_m));
-  const PointCloud reduced = voxel_filter(source, voxel_m);
-  if (reduced.empty()) return 0.0;
-  const Eigen::Isometry3f T = T_target_source.cast<float>();
-  std::size_t hits = 0;
-  for (const auto& p : reduced.points) hits += occupied.count(voxel_key(T * p, voxel_m));
-  return static_cast<double>(hits) / static_cast<double>(reduced.size());
+double elapsed_ms(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 Covariance6 floored(Covariance6 c, double sigma_t, double sigma_r) {
@@ -52,6 +38,19 @@ Eigen::Isometry3d flattened(const Eigen::Isometry3d& T) {
 }
 
 }  // namespace
+
+double overlap_fraction(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& T_target_source,
+                        double voxel_m) {
+  std::unordered_set<std::uint64_t> occupied;
+  occupied.reserve(target.size());
+  for (const auto& p : target.points) occupied.insert(voxel_key(p, voxel_m));
+  const PointCloud reduced = voxel_filter(source, voxel_m);
+  if (reduced.empty()) return 0.0;
+  const Eigen::Isometry3f T = T_target_source.cast<float>();
+  std::size_t hits = 0;
+  for (const auto& p : reduced.points) hits += occupied.count(voxel_key(T * p, voxel_m));
+  return static_cast<double>(hits) / static_cast<double>(reduced.size());
+}
 
 std::optional<OptionError> LoopClosureOptions::Validate() const {
   if (auto e = registration.Validate()) {

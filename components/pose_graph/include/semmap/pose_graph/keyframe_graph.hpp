@@ -129,6 +129,11 @@ class KeyframeGraph {
   std::vector<Edge> edges_;
 };
 
+// Fraction of the source's voxels (voxel_m) that fall, after T_target_source, in a voxel the target
+// occupies: the loop-closure overlap test, also used by inter-robot alignment (fleet_align).
+double overlap_fraction(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& T_target_source,
+                        double voxel_m);
+
 // Covariance (tangent, right perturbation) to the information matrix of a g2o edge of this kind:
 // SE2 over (x, y, theta); SE3 over (x, y, z, qx, qy, qz), where the quaternion's vector part is half
 // the rotation vector, so its block is 4x (2x across) the rotation-vector information.
