@@ -19,6 +19,11 @@ function(semmap_target_defaults target)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
                                              -fno-sanitize-recover=undefined -Wno-maybe-uninitialized)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+    # Under AddressSanitizer Eigen stops trusting malloc's alignment and frees by hand; the
+    # prebuilt static Ceres was compiled without it. A template both instantiate (the linker keeps
+    # one copy) then allocated with plain malloc and freed by hand: a heap-buffer-overflow that is
+    # Eigen's, not ours. glibc's and ASan's malloc both return 16-byte aligned memory.
+    target_compile_definitions(${target} PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
   endif()
 endfunction()
 

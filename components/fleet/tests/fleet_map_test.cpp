@@ -194,5 +194,55 @@ TEST(FleetMap, ARepublishedKeyframeKeepsItsFleetIdAndStamp) {
   EXPECT_EQ(fleet.keyframes(), 2u);
 }
 
+TEST(FleetMap, ARestartedRobotOpensASessionHeldUntilAlignedAndKeepsWhatWasMerged) {
+  FleetMap fleet(two_robots());
+  fleet.add_keyframe("robot1", keyframe(0, 10, 0.0));
+  fleet.add_keyframe("robot1", keyframe(1, 20, 1.0));
+  fleet.set_poses("robot1", graph_poses({{10, 0.0}, {20, 1.1}}));
+  ASSERT_EQ(fleet.poses().size(), 2u);
+  EXPECT_TRUE(fleet.unaligned_sessions().empty());
+
+  // The pipeline restarts: ids from 0 again, a new odometry frame (where the robot stood then).
+  EXPECT_TRUE(fleet.add_keyframe("robot1", keyframe(0, 30, 0.0)).empty()) << "a new session's frame is unknown";
+  EXPECT_TRUE(fleet.add_keyframe("robot1", keyframe(1, 40, 1.0)).empty());
+  // The restarted pose graph publishes only its own keyframes: the first session keeps its poses.
+  EXPECT_FALSE(fleet.set_poses("robot1", graph_poses({{30, 0.0}, {40, 0.9}})));
+  Trajectory poses = fleet.poses();
+  ASSERT_EQ(poses.size(), 2u) << "the merged keyframes stay, the new ones are held";
+  EXPECT_TRUE(poses[1].T_frame_body.translation().isApprox(Eigen::Vector3d(4.1, 2, 1.2)));
+  EXPECT_EQ(fleet.keyframes(), 2u);
+  std::vector<FleetRobotStatus> status = fleet.status();
+  EXPECT_EQ(status[0].sessions, 2u);
+  EXPECT_FALSE(status[0].frame_known);
+  EXPECT_EQ(status[0].held, 2u);
+  EXPECT_EQ(status[0].keyframes, 2u);
+  EXPECT_FALSE(fleet.people_in_fleet("robot1", {{0.0, 0.0}})) << "detections of the unaligned session";
+
+  const std::vector<FleetMap::SessionKey> unaligned = fleet.unaligned_sessions();
+  ASSERT_EQ(unaligned.size(), 1u);
+  EXPECT_EQ(unaligned[0].robot_id, "robot1");
+  EXPECT_EQ(unaligned[0].session, 1u);
+  const std::vector<Keyframe> own = fleet.session_keyframes(unaligned[0]);
+  ASSERT_EQ(own.size(), 2u);
+  EXPECT_EQ(own[0].id, 2u) << "after the first session's ids 0 and 1";
+  EXPECT_NEAR(own[1].T_odom_sensor.translation().x(), 0.9, 1e-12) << "the session's graph pose";
+
+  EXPECT_THROW(fleet.set_session_frame("robot1", 2, Eigen::Isometry3d::Identity()), std::invalid_argument);
+  EXPECT_THROW(fleet.set_session_frame("robot9", 1, Eigen::Isometry3d::Identity()), std::invalid_argument);
+  const std::vector<Keyframe> released = fleet.set_session_frame("robot1", 1, planar_frame(20, 2, 1.2, 0.0));
+  ASSERT_EQ(released.size(), 2u);
+  EXPECT_EQ(released[1].id, 3u);
+  EXPECT_TRUE(released[1].T_odom_sensor.translation().isApprox(Eigen::Vector3d(20.9, 2, 1.2)));
+  poses = fleet.poses();
+  ASSERT_EQ(poses.size(), 4u);
+  EXPECT_TRUE(poses[1].T_frame_body.translation().isApprox(Eigen::Vector3d(4.1, 2, 1.2))) << "unchanged";
+  EXPECT_EQ(fleet.fleet_keyframes().size(), 4u);
+  EXPECT_TRUE(fleet.unaligned_sessions().empty());
+  EXPECT_TRUE(fleet.status()[0].frame_known);
+  const auto people = fleet.people_in_fleet("robot1", {{1.0, 0.0}});
+  ASSERT_TRUE(people);
+  EXPECT_TRUE((*people)[0].isApprox(Eigen::Vector2d(21, 2))) << "in the current session's frame";
+}
+
 }  // namespace
 }  // namespace semmap::fleet

@@ -68,6 +68,12 @@ FleetAligner::FleetAligner(const FleetAlignOptions& options) : options_(options)
 }
 
 void FleetAligner::add_keyframe(const std::string& robot_id, AlignmentKeyframe keyframe) {
+  places::NdtHistogram descriptor = places::ndt_histogram(keyframe.cloud, options_.descriptor);
+  add_keyframe(robot_id, std::move(keyframe), std::move(descriptor));
+}
+
+void FleetAligner::add_keyframe(const std::string& robot_id, AlignmentKeyframe keyframe,
+                                places::NdtHistogram descriptor) {
   if (robot_id.empty()) throw std::invalid_argument("fleet_align: empty robot id");
   Robot& robot = robots_[robot_id];
   if (!robot.keyframes.empty() && keyframe.id <= robot.keyframes.back().keyframe.id) {
@@ -76,7 +82,7 @@ void FleetAligner::add_keyframe(const std::string& robot_id, AlignmentKeyframe k
                                 " (ids must increase)");
   }
   StoredKeyframe stored;
-  stored.descriptor = places::ndt_histogram(keyframe.cloud, options_.descriptor);
+  stored.descriptor = std::move(descriptor);
   stored.keyframe = std::move(keyframe);
   robot.keyframes.push_back(std::move(stored));
   robot.graph.reset();  // a graph given earlier no longer covers every keyframe

@@ -46,6 +46,11 @@ namespace {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
+// The active parameters (3 planar, 6 in full) on the stack: no heap in the inner loop, and no
+// MatrixXd solver instance shared with prebuilt Ceres code (under AddressSanitizer Eigen frees its
+// own allocations by hand while Ceres's copy of SelfAdjointEigenSolver<MatrixXd> used plain malloc).
+using VectorActive = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+using MatrixActive = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
 
 Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d s;
@@ -273,19 +278,19 @@ RegistrationResult register_d2d(const std::vector<NdtGrid>& source_grids, const 
     const double tol_scale = li + 1 < source_grids.size() ? options.coarse_tolerance_factor : 1.0;
     for (int it = 0; it < options.max_iterations; ++it) {
       ++result.iterations;
-      Eigen::VectorXd g(n);
-      Eigen::MatrixXd H(n, n);
+      VectorActive g(n);
+      MatrixActive H(n, n);
       for (Eigen::Index i = 0; i < n; ++i) {
         g[i] = ev.gradient[active[static_cast<std::size_t>(i)]];
         for (Eigen::Index j = 0; j < n; ++j)
           H(i, j) = ev.hessian(active[static_cast<std::size_t>(i)], active[static_cast<std::size_t>(j)]);
       }
       // Make H positive definite: clamp its eigenvalues.
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
-      Eigen::VectorXd lambda = es.eigenvalues();
+      Eigen::SelfAdjointEigenSolver<MatrixActive> es(H);
+      VectorActive lambda = es.eigenvalues();
       const double lmax = std::max(lambda.cwiseAbs().maxCoeff(), 1e-12);
       for (Eigen::Index i = 0; i < n; ++i) lambda[i] = std::max(std::abs(lambda[i]), 1e-4 * lmax);
-      const Eigen::VectorXd step_r = -(es.eigenvectors() * (es.eigenvectors().transpose() * g).cwiseQuotient(lambda));
+      const VectorActive step_r = -(es.eigenvectors() * (es.eigenvectors().transpose() * g).cwiseQuotient(lambda));
       Vector6d step = Vector6d::Zero();
       for (Eigen::Index i = 0; i < n; ++i) step[active[static_cast<std::size_t>(i)]] = step_r[i];
       double scale = 1.0;
@@ -344,13 +349,13 @@ RegistrationResult register_d2d(const std::vector<NdtGrid>& source_grids, const 
   result.message = message;
   result.score = -final_eval.d2d_cost;
   result.pairs = final_eval.pairs;
-  Eigen::MatrixXd H(n, n);
+  MatrixActive H(n, n);
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index j = 0; j < n; ++j)
       H(i, j) = final_eval.hessian(active[static_cast<std::size_t>(i)], active[static_cast<std::size_t>(j)]);
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
+  const Eigen::LDLT<MatrixActive> ldlt(H);
   if (ldlt.info() == Eigen::Success && ldlt.isPositive() && (ldlt.vectorD().array() > 0.0).all()) {
-    const Eigen::MatrixXd Hinv = ldlt.solve(Eigen::MatrixXd::Identity(n, n));
+    const MatrixActive Hinv = ldlt.solve(MatrixActive::Identity(n, n));
     Matrix6d cov = Matrix6d::Zero();
     for (Eigen::Index i = 0; i < n; ++i)
       for (Eigen::Index j = 0; j < n; ++j)

@@ -6,6 +6,12 @@
 // pose graph republishing moves its keyframes; the fleet poses are every robot's latest graph
 // poses mapped by its T_fleet_robotmap. A robot whose frame is not known yet has its keyframes
 // held back; setting its frame (an alignment, at run time) releases them.
+//
+// Sessions: a robot whose pipeline restarts (a killed process, a reboot) starts a new odometry
+// frame and counts keyframe ids from 0 again. A keyframe with a new stamp and an id not above the
+// robot's last one opens a new session: its own map frame, unknown until an alignment sets it
+// (set_session_frame), and its own block of fleet ids after the previous session's. What the
+// earlier sessions merged stays in the fleet map at its last graph poses.
 
 #include <cstddef>
 #include <cstdint>
@@ -31,7 +37,8 @@ struct FleetRobotStatus {
   std::string robot_id;
   bool listed = false;
   bool seen = false;          // any sample of it arrived
-  bool frame_known = false;
+  bool frame_known = false;   // of its current session
+  std::size_t sessions = 0;   // pipeline runs seen (1 + restarts)
   std::size_t keyframes = 0;  // in the fleet map
   std::size_t held = 0;       // waiting for the robot's frame
   std::size_t posed = 0;      // with a pose from the robot's pose graph
@@ -52,9 +59,24 @@ class FleetMap {
   // A robot's pose graph republished (T_robotmap_sensor by the robot's stamps). Returns whether
   // the fleet poses changed.
   bool set_poses(const std::string& robot_id, const Trajectory& poses_robotmap);
-  // The robot's frame became known or changed (alignment). Returns the keyframes released.
-  // Throws std::invalid_argument as FrameTable::set_frame.
+  // The robot's frame (of its first session) became known or changed (alignment). Returns the
+  // keyframes released. Throws std::invalid_argument as FrameTable::set_frame.
   std::vector<Keyframe> set_frame(const std::string& robot_id, const Eigen::Isometry3d& T_fleet_robotmap);
+  // The same for one session (0 is the first: set_frame). Throws std::invalid_argument for an
+  // unknown robot or session or a transform that is not finite.
+  std::vector<Keyframe> set_session_frame(const std::string& robot_id, std::size_t session,
+                                          const Eigen::Isometry3d& T_fleet_sessionmap);
+
+  // The sessions whose frame is not known, oldest first, and one session's keyframes in its own
+  // map frame (T_odom_sensor = the graph pose, else the odometry pose), by stamp; fleet ids.
+  struct SessionKey {
+    std::string robot_id;
+    std::size_t session = 0;
+  };
+  std::vector<SessionKey> unaligned_sessions() const;
+  std::vector<Keyframe> session_keyframes(const SessionKey& key) const;
+  // Every keyframe in the fleet frame (graph pose, else odometry), by fleet stamp.
+  std::vector<Keyframe> fleet_keyframes() const;
 
   // People detections (x, y on the floor) of a robot in the fleet frame; nullopt when the fleet
   // does not take the robot or its frame is not known yet (then they are counted as dropped).
@@ -75,15 +97,25 @@ class FleetMap {
   struct Held {
     Keyframe keyframe;  // the robot's cloud and odometry pose; id and stamp the fleet's
     std::optional<Eigen::Isometry3d> T_robotmap_sensor;  // from the robot's pose graph
+    std::size_t session = 0;
+  };
+  struct Session {
+    std::optional<Eigen::Isometry3d> T_fleet_sessionmap;  // session 0: the frame table's
+    std::uint64_t id_offset = 0;   // added to the robot's keyframe ids
+    std::uint64_t max_keyframe_id = 0;
   };
   struct RobotState {
     std::map<std::int64_t, Held> by_robot_stamp;
-    std::map<std::int64_t, Eigen::Isometry3d> latest_poses;  // the graph's, by the robot's stamp
+    // The graph's, by the robot's stamp; stamps grow across sessions, so one map serves them all.
+    std::map<std::int64_t, Eigen::Isometry3d> latest_poses;
+    std::vector<Session> sessions;
     bool seen = false;
     std::size_t people_dropped = 0;
   };
 
-  Keyframe in_fleet_frame(const RobotEntry& robot, const Held& held) const;
+  std::optional<Eigen::Isometry3d> frame_of(const RobotEntry& robot, const RobotState& state, std::size_t session) const;
+  Keyframe in_fleet_frame(const Eigen::Isometry3d& T_fleet_sessionmap, const Held& held) const;
+  std::vector<Keyframe> released(const RobotEntry& robot, const RobotState& state, std::size_t session) const;
   std::int64_t unique_stamp(std::int64_t robot_stamp_ns);
 
   FleetMapOptions options_;

@@ -153,6 +153,8 @@ class FleetAligner {
   // Keyframes of one robot in order; the descriptor is computed here. Throws std::invalid_argument
   // for an empty robot id or an id that does not increase.
   void add_keyframe(const std::string& robot_id, AlignmentKeyframe keyframe);
+  // The same with its descriptor computed earlier (places::ndt_histogram with options().descriptor).
+  void add_keyframe(const std::string& robot_id, AlignmentKeyframe keyframe, places::NdtHistogram descriptor);
   // The robot's own pose graph (odometry edges and own loops): vertex k is its k-th keyframe, the
   // vertex estimates replace the keyframes' poses. Without one a chain of odometry edges is used.
   // Throws std::invalid_argument when the vertex count differs from the keyframes added.

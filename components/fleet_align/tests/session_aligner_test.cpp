@@ -1,0 +1,79 @@
+#include "semmap/fleet_align/session_aligner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "sim_keyframes.hpp"
+
+namespace semmap::fleet_align {
+namespace {
+
+using testing::keyframes_at;
+using testing::level_transform;
+using testing::load_world;
+using testing::route_poses;
+
+constexpr double kDeg = M_PI / 180.0;
+
+// AlignmentKeyframes as the fleet map hands them over: fleet-unique ids from first_id, poses in
+// T_odom_sensor.
+std::vector<Keyframe> as_fleet_keyframes(const std::vector<AlignmentKeyframe>& in, std::uint64_t first_id) {
+  std::vector<Keyframe> out;
+  for (const AlignmentKeyframe& a : in) {
+    Keyframe k;
+    k.id = first_id + a.id;
+    k.stamp_ns = a.stamp_ns;
+    k.T_odom_sensor = a.T_map_sensor;
+    k.cloud = a.cloud;
+    out.push_back(std::move(k));
+  }
+  return out;
+}
+
+// The fleet map holds 70 keyframes of the first aisles (fleet frame); a restarted robot's session,
+// in a frame turned by 25 deg and shifted by (-8, 14) m, drives the same stretch the other way.
+// Its first 3 keyframes see one place (too few); with the rest it is aligned, and each keyframe's
+// descriptor was computed once.
+TEST(SessionAligner, AlignsAGrowingSessionToTheFleetMapAndComputesEachDescriptorOnce) {
+  const sim::BuiltWorld world = load_world("coop_like");
+  const std::vector<Keyframe> fleet =
+      as_fleet_keyframes(keyframes_at(world, route_poses(world, 0.0, 70.0, 1.0, false), Eigen::Isometry3d::Identity(), 1), 0);
+  const Eigen::Isometry3d T_session_world = level_transform(-8.0, 14.0, 25.0 * kDeg);
+  const std::vector<Keyframe> session = as_fleet_keyframes(
+      keyframes_at(world, route_poses(world, 10.5, 60.5, 2.0, true), T_session_world, 2), 1'000'000);
+  ASSERT_GT(session.size(), 20u);
+
+  const FleetAlignOptions defaults;
+  SessionAligner aligner(defaults);
+  const std::vector<Keyframe> first(session.begin(), session.begin() + 3);
+  const AlignmentOutcome early = aligner.align(fleet, first);
+  std::printf("first 3: %s\n", early.report.reason.c_str());
+  EXPECT_FALSE(early.alignment);
+  EXPECT_EQ(aligner.cached_descriptors(), fleet.size() + 3);
+
+  const AlignmentOutcome outcome = aligner.align(fleet, session);
+  std::printf("all %zu: %s\n", session.size(), outcome.report.reason.c_str());
+  EXPECT_EQ(aligner.cached_descriptors(), fleet.size() + session.size());
+  ASSERT_TRUE(outcome.alignment) << outcome.report.reason;
+  // T_fleet_sessionmap should be inv(T_session_world); the same bounds as FleetAligner's test.
+  const Eigen::Isometry3d error = T_session_world * outcome.alignment->T_fleet_robot;
+  std::printf("T_fleet_session error %.3f m %.3f deg\n", error.translation().norm(), std::abs(yaw_of(error)) / kDeg);
+  EXPECT_LT(error.translation().norm(), 0.15);
+  EXPECT_LT(std::abs(yaw_of(error)) / kDeg, 0.3);
+}
+
+TEST(SessionAligner, AnEmptyFleetOrSessionIsTooFewKeyframes) {
+  const FleetAlignOptions defaults;
+  SessionAligner aligner(defaults);
+  Keyframe k;
+  const AlignmentOutcome no_fleet = aligner.align({}, {k});
+  EXPECT_EQ(no_fleet.report.status, AlignmentStatus::kTooFewKeyframes);
+  EXPECT_NE(no_fleet.report.reason.find("fleet map has none"), std::string::npos) << no_fleet.report.reason;
+  const AlignmentOutcome no_session = aligner.align({k}, {});
+  EXPECT_NE(no_session.report.reason.find("session has none"), std::string::npos) << no_session.report.reason;
+}
+
+}  // namespace
+}  // namespace semmap::fleet_align
