@@ -4,4 +4,4 @@ semmap_add_library(fleet
   PUBLIC_LIBS semmap::core)
 
 semmap_add_test(fleet_tests SOURCES tests/fleet_map_test.cpp tests/fleet_params_test.cpp tests/people_merger_test.cpp LIBS semmap::fleet)
-semmap_add_node(fleet SOURCES node/fleet_node.cpp)
+semmap_add_node(fleet SOURCES node/fleet_node.cpp LIBS semmap::fleet_align)

@@ -5,6 +5,9 @@
 // any robot's graph republished), semmap/map_cloud (merged, at most every map_period_s and on
 // stop), semmap/people (in the fleet frame, one time-ordered stream: PeopleMerger) and, with republish_scans, each keyframe's cloud on
 // semmap/scans (for places). The ordinary components then run on the fleet instance unchanged.
+// A robot session without a known frame (no T_fleet_robotmap in the params, or a robot whose
+// pipeline restarted) is aligned to the fleet map on a second thread (fleet_align::SessionAligner)
+// every align.period_s while it grows; until then its keyframes are held back.
 #include "fleet_node.hpp"
 
 #include <semmap/msg/KeyframePubSubTypes.h>
@@ -22,6 +25,7 @@
 #include "semmap/core/format.hpp"
 #include "semmap/core/pcd.hpp"
 #include "semmap/core/tum.hpp"
+#include "semmap/fleet_align/session_aligner.hpp"
 #include "semmap/fleet/fleet_map.hpp"
 #include "semmap/fleet/fleet_params.hpp"
 #include "semmap/fleet/people_merger.hpp"
@@ -63,6 +67,7 @@ class FleetMapNode : public runtime::Component {
     wait_for_keyframe_readers_ = params.optional("wait_for_keyframe_readers", wait_for_keyframe_readers_);
     params.check(require_non_negative("wait_for_keyframe_readers", wait_for_keyframe_readers_));
     if (params.has("out_dir")) out_dir_ = params.resolve_path(params.required<std::string>("out_dir"));
+    if (auto align = params.optional_child("align")) read_align_options(*align);
   }
 
   void start(runtime::ComponentContext& context) override {
@@ -114,9 +119,11 @@ class FleetMapNode : public runtime::Component {
     context.logger.info("merging " + robots + " into '" + context.robot_id + "', map voxel " +
                         format_number(options_.map_voxel_m) + " m" + (out_dir_.empty() ? "" : ", writing to " + out_dir_));
     worker_.start([this] { run(); });
+    if (align_enabled_) align_worker_.start([this] { align_sessions(); });
   }
 
   void stop() override {
+    align_worker_.stop();  // an alignment under way finishes first (seconds at most)
     keyframe_reader_.reset();
     poses_reader_.reset();
     people_reader_.reset();
@@ -156,6 +163,7 @@ class FleetMapNode : public runtime::Component {
       auto next_map = std::chrono::steady_clock::now();
       bool map_stale = false;
       while (auto event = events_.pop()) {
+        std::lock_guard<std::mutex> lock(fleet_mutex_);
         bool poses_changed = false;
         if (auto* k = std::get_if<KeyframeIn>(&*event)) {
           const std::vector<Keyframe> released = fleet_->add_keyframe(k->robot_id, std::move(k->keyframe));
@@ -178,18 +186,117 @@ class FleetMapNode : public runtime::Component {
         }
         update_progress();
       }
+      std::lock_guard<std::mutex> lock(fleet_mutex_);
       if (map_stale) publish_map();
       for (const PeopleScan& scan : people_->flush()) publish_people(scan);
       update_progress();
       for (const FleetRobotStatus& s : fleet_->status()) {
         if (!s.seen) context_->logger.warn("robot '" + s.robot_id + "' never published anything the fleet map reads");
-        if (s.held > 0) context_->logger.warn(std::to_string(s.held) + " keyframe(s) of robot '" + s.robot_id +
-                                              "' were held back: its frame in the fleet frame never became known");
+      }
+      for (const FleetMap::SessionKey& key : fleet_->unaligned_sessions()) {
+        const auto reason = last_alignment_.find(session_name(key));
+        context_->logger.warn(std::to_string(fleet_->session_keyframes(key).size()) + " keyframe(s) of " +
+                              session_name(key) + " were held back: its frame in the fleet frame never became known (" +
+                              (reason == last_alignment_.end() ? std::string(align_enabled_ ? "no alignment tried"
+                                                                                            : "align.enabled is false")
+                                                               : "last alignment: " + reason->second) +
+                              ")");
       }
       if (!out_dir_.empty() && fleet_->keyframes() > 0) write_outputs();
     } catch (const std::exception& e) {
       report_failure(std::string("fleet_map: ") + e.what());
     }
+  }
+
+  void read_align_options(const config::Node& align) {
+    align_enabled_ = align.optional("enabled", align_enabled_);
+    align_period_s_ = align.optional("period_s", align_period_s_);
+    align.check(require_in_range("period_s", align_period_s_, 0.1, 3600.0));
+    align_options_.max_registrations = align.optional("max_registrations", align_options_.max_registrations);
+    align_options_.min_overlap = align.optional("min_overlap", align_options_.min_overlap);
+    align_options_.min_consistent_matches = align.optional("min_consistent_matches", align_options_.min_consistent_matches);
+    align_options_.max_ambiguity_ratio = align.optional("max_ambiguity_ratio", align_options_.max_ambiguity_ratio);
+    align_options_.keyframe_stride = align.optional("keyframe_stride", align_options_.keyframe_stride);
+    align.check(align_options_.Validate());
+  }
+
+  static std::string session_name(const FleetMap::SessionKey& key) {
+    return "robot '" + key.robot_id + "'" + (key.session == 0 ? "" : " (session " + std::to_string(key.session + 1) + ")");
+  }
+
+  // The alignment thread: every period, the oldest session that grew since its last try is
+  // aligned to the fleet map as it is then. The merge goes on meanwhile: the fleet map is locked
+  // only to copy the keyframes out and to set the frame found.
+  void align_sessions() {
+    fleet_align::SessionAligner aligner(align_options_);
+    std::map<std::string, std::size_t> tried_at;  // session name -> its keyframe count at the last try
+    const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(align_period_s_));
+    try {
+      while (align_worker_.sleep_until(std::chrono::steady_clock::now() + period)) {
+        std::optional<FleetMap::SessionKey> key;
+        std::vector<Keyframe> reference, session;
+        std::optional<Eigen::Isometry3d> prior;
+        {
+          std::lock_guard<std::mutex> lock(fleet_mutex_);
+          for (const FleetMap::SessionKey& candidate : fleet_->unaligned_sessions()) {
+            std::vector<Keyframe> own = fleet_->session_keyframes(candidate);
+            if (own.empty() || tried_at[session_name(candidate)] == own.size()) continue;
+            key = candidate;
+            session = std::move(own);
+            break;
+          }
+          if (!key) continue;
+          reference = fleet_->fleet_keyframes();
+          prior = fleet_->last_pose_before(*key);
+          if (reference.empty() && !any_frame_configured()) {
+            // No robot has a frame: the first session seen defines the fleet frame.
+            context_->logger.info(session_name(*key) + " defines the fleet frame (no robot has a configured frame)");
+            apply_frame(*key, Eigen::Isometry3d::Identity());
+            continue;
+          }
+        }
+        tried_at[session_name(*key)] = session.size();
+        const fleet_align::AlignmentOutcome outcome = aligner.align(reference, session, prior);
+        {
+          std::lock_guard<std::mutex> lock(fleet_mutex_);
+          last_alignment_[session_name(*key)] = outcome.report.reason;
+        }
+        if (!outcome.alignment) {
+          context_->logger.info(session_name(*key) + " not aligned yet (" + std::to_string(session.size()) +
+                                " keyframes against the fleet's " + std::to_string(reference.size()) + "): " +
+                                outcome.report.reason);
+          continue;
+        }
+        const Eigen::Isometry3d& T = outcome.alignment->T_fleet_robot;
+        context_->logger.info(session_name(*key) + " aligned to the fleet map: x " + format_number(T.translation().x()) +
+                              " m, y " + format_number(T.translation().y()) + " m, yaw " +
+                              format_number(fleet_align::yaw_of(T) * 180.0 / M_PI) + " deg (" + outcome.report.reason +
+                              ", " + format_number(outcome.report.match_ms + outcome.report.optimize_ms) + " ms)");
+        std::lock_guard<std::mutex> lock(fleet_mutex_);
+        apply_frame(*key, T);
+      }
+    } catch (const std::exception& e) {
+      report_failure(std::string("fleet_map alignment: ") + e.what());
+    }
+  }
+
+  bool any_frame_configured() const {
+    if (options_.default_T_fleet_robotmap) return true;
+    for (const FleetRobotOptions& robot : options_.robots) {
+      if (robot.T_fleet_robotmap) return true;
+    }
+    return false;
+  }
+
+  // Under fleet_mutex_.
+  void apply_frame(const FleetMap::SessionKey& key, const Eigen::Isometry3d& T_fleet_sessionmap) {
+    const std::vector<Keyframe> released = fleet_->set_session_frame(key.robot_id, key.session, T_fleet_sessionmap);
+    for (const Keyframe& keyframe : released) publish_keyframe(keyframe);
+    if (released.empty()) return;
+    publish_poses();
+    publish_map();
+    update_progress();
   }
 
   void publish_keyframe(const Keyframe& keyframe) {
@@ -261,8 +368,9 @@ class FleetMapNode : public runtime::Component {
         text += "never seen";
         continue;
       }
-      text += s.frame_known ? std::to_string(s.keyframes) + " keyframes, " + std::to_string(s.posed) + " placed"
-                            : "frame unknown, " + std::to_string(s.held) + " keyframes held";
+      text += std::to_string(s.keyframes) + " keyframes, " + std::to_string(s.posed) + " placed";
+      if (s.sessions > 1) text += ", " + std::to_string(s.sessions) + " sessions";
+      if (s.held > 0) text += ", " + std::to_string(s.held) + " held (frame unknown)";
     }
     if (people_->dropped_late() > 0) text += "; " + std::to_string(people_->dropped_late()) + " people scans too late";
     std::lock_guard<std::mutex> lock(progress_mutex_);
@@ -277,6 +385,13 @@ class FleetMapNode : public runtime::Component {
   }
 
   FleetMapOptions options_;
+  bool align_enabled_ = true;
+  double align_period_s_ = 3.0;
+  fleet_align::FleetAlignOptions align_options_ = [] {
+    fleet_align::FleetAlignOptions o;
+    o.max_registrations = 150;  // one try stays within seconds (~4 yaws x 10-20 ms per pair)
+    return o;
+  }();
   std::set<std::string> listed_;
   double map_period_s_ = 5.0;
   bool republish_scans_ = true;
@@ -299,6 +414,11 @@ class FleetMapNode : public runtime::Component {
   msg::PointCloud map_msg_;
   msg::PointCloud scan_msg_;
   runtime::Worker worker_;
+  runtime::Worker align_worker_;
+  // Guards fleet_, people_, the message buffers and the writers' use between the merge and the
+  // alignment threads.
+  std::mutex fleet_mutex_;
+  std::map<std::string, std::string> last_alignment_;  // session name -> the last try's reason
   std::uint64_t map_version_ = 0;
   mutable std::mutex progress_mutex_;
   std::string progress_;

@@ -149,6 +149,18 @@ std::vector<Keyframe> FleetMap::session_keyframes(const SessionKey& key) const {
   return out;
 }
 
+std::optional<Eigen::Isometry3d> FleetMap::last_pose_before(const SessionKey& key) const {
+  const auto state = robots_.find(key.robot_id);
+  const RobotEntry* robot = frames_.find(key.robot_id);
+  if (state == robots_.end() || robot == nullptr) return std::nullopt;
+  std::optional<Eigen::Isometry3d> last;
+  for (const auto& [stamp, held] : state->second.by_robot_stamp) {  // by stamp: the last one wins
+    if (held.session >= key.session) continue;
+    if (const auto T = frame_of(*robot, state->second, held.session)) last = in_fleet_frame(*T, held).T_odom_sensor;
+  }
+  return last;
+}
+
 std::vector<Keyframe> FleetMap::fleet_keyframes() const {
   std::vector<Keyframe> out;
   for (const auto& [robot_id, state] : robots_) {

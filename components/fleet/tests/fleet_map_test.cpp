@@ -222,6 +222,10 @@ TEST(FleetMap, ARestartedRobotOpensASessionHeldUntilAlignedAndKeepsWhatWasMerged
   ASSERT_EQ(unaligned.size(), 1u);
   EXPECT_EQ(unaligned[0].robot_id, "robot1");
   EXPECT_EQ(unaligned[0].session, 1u);
+  const auto prior = fleet.last_pose_before(unaligned[0]);
+  ASSERT_TRUE(prior);
+  EXPECT_TRUE(prior->translation().isApprox(Eigen::Vector3d(4.1, 2, 1.2))) << "session 1's last keyframe, graph pose";
+  EXPECT_FALSE(fleet.last_pose_before({"robot1", 0}));
   const std::vector<Keyframe> own = fleet.session_keyframes(unaligned[0]);
   ASSERT_EQ(own.size(), 2u);
   EXPECT_EQ(own[0].id, 2u) << "after the first session's ids 0 and 1";

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -38,6 +39,7 @@ const char* to_string(AlignmentStatus status) {
     case AlignmentStatus::kNoAcceptedMatch: return "no accepted match";
     case AlignmentStatus::kTooFewConsistent: return "too few consistent matches";
     case AlignmentStatus::kAmbiguous: return "ambiguous";
+    case AlignmentStatus::kFarFromPrior: return "far from the prior";
   }
   return "unknown";
 }
@@ -52,6 +54,10 @@ std::optional<OptionError> FleetAlignOptions::Validate() const {
   if (auto e = registration.Validate()) return OptionError{"registration." + e->field, e->rule};
   if (auto e = require_in_range("min_overlap", min_overlap, 0.0, 1.0)) return e;
   if (auto e = require_positive("overlap_voxel_m", overlap_voxel_m)) return e;
+  if (auto e = require_positive("prior_search_radius_m", prior_search_radius_m)) return e;
+  if (auto e = require_positive("prior_min_consistent_matches", prior_min_consistent_matches)) return e;
+  if (auto e = require_positive("prior_max_offset_m", prior_max_offset_m)) return e;
+  if (auto e = require_in_range("prior_max_offset_deg", prior_max_offset_deg, 0.0, 180.0)) return e;
   if (auto e = cluster.Validate()) return OptionError{"cluster." + e->field, e->rule};
   if (auto e = require_positive("min_consistent_matches", min_consistent_matches)) return e;
   if (auto e = require_in_range("max_ambiguity_ratio", max_ambiguity_ratio, 0.0, 1.0)) return e;
@@ -113,7 +119,8 @@ PoseGraph FleetAligner::graph_of(const Robot& robot) const {
                      options_.chain_sigma_translation_m, options_.chain_sigma_rotation_rad);
 }
 
-AlignmentOutcome FleetAligner::align(const std::string& reference_id, const std::string& robot_id) const {
+AlignmentOutcome FleetAligner::align(const std::string& reference_id, const std::string& robot_id,
+                                     const std::optional<Eigen::Isometry3d>& prior_T_a_b) const {
   const auto start = std::chrono::steady_clock::now();
   if (reference_id == robot_id) throw std::invalid_argument("fleet_align: robot " + robot_id + " aligned to itself");
   const auto ia = robots_.find(reference_id);
@@ -136,19 +143,31 @@ AlignmentOutcome FleetAligner::align(const std::string& reference_id, const std:
     return outcome;
   }
 
-  // 1. Candidate pairs: the nearest reference keyframes of every stride-th keyframe, by descriptor.
+  // 1. Candidate pairs for every stride-th keyframe: the nearest reference keyframes by descriptor,
+  // or, with a prior, by distance from its place under the prior.
   struct Candidate {
-    double distance;
+    double distance;  // descriptor distance, or metres under the prior
     std::size_t ka, kb;
+    std::optional<Eigen::Isometry3d> guess;  // T_Ai_Bj under the prior
   };
   std::vector<Candidate> candidates;
-  for (std::size_t kb = 0; kb < b.keyframes.size(); kb += static_cast<std::size_t>(options_.keyframe_stride)) {
+  // Near a prior every keyframe is tried: only the few at the reference's edge overlap it.
+  const std::size_t stride = prior_T_a_b ? 1 : static_cast<std::size_t>(options_.keyframe_stride);
+  for (std::size_t kb = 0; kb < b.keyframes.size(); kb += stride) {
     if (b.keyframes[kb].descriptor.cells == 0) continue;  // an empty scan matches nothing
     std::vector<Candidate> nearest;
+    const std::optional<Eigen::Isometry3d> T_a_bk =
+        prior_T_a_b ? std::optional<Eigen::Isometry3d>(*prior_T_a_b * b.keyframes[kb].keyframe.T_map_sensor) : std::nullopt;
     for (std::size_t ka = 0; ka < a.keyframes.size(); ++ka) {
       if (a.keyframes[ka].descriptor.cells == 0) continue;
-      nearest.push_back({places::histogram_distance(a.keyframes[ka].descriptor.bins, b.keyframes[kb].descriptor.bins),
-                         ka, kb});
+      if (T_a_bk) {
+        const Eigen::Isometry3d& T_a_ak = a.keyframes[ka].keyframe.T_map_sensor;
+        const double d = (T_a_ak.translation() - T_a_bk->translation()).norm();
+        if (d <= options_.prior_search_radius_m) nearest.push_back({d, ka, kb, T_a_ak.inverse() * *T_a_bk});
+      } else {
+        nearest.push_back({places::histogram_distance(a.keyframes[ka].descriptor.bins, b.keyframes[kb].descriptor.bins),
+                           ka, kb, std::nullopt});
+      }
     }
     const std::size_t keep = std::min(nearest.size(), static_cast<std::size_t>(options_.nearest_candidates));
     std::partial_sort(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(keep), nearest.end(),
@@ -185,10 +204,11 @@ AlignmentOutcome FleetAligner::align(const std::string& reference_id, const std:
     pair.reason = "no yaw hypothesis converged";
     // A wall seen at azimuth alpha_a in a's sensor frame and alpha_b in b's: yaw of b in a = alpha_a - alpha_b.
     const double base_yaw = ka.descriptor.dominant_azimuth_rad - kb.descriptor.dominant_azimuth_rad;
-    for (int h = 0; h < hypotheses; ++h) {
-      const double yaw = base_yaw + h * step_rad;
+    for (int h = 0; h < (candidate.guess ? 1 : hypotheses); ++h) {
+      const double yaw = candidate.guess ? yaw_of(*candidate.guess) : base_yaw + h * step_rad;
       Eigen::Isometry3d guess = Eigen::Isometry3d::Identity();
       guess.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      if (candidate.guess) guess = *candidate.guess;
       const RegistrationResult r = register_d2d(grids(grids_b, b, candidate.kb), grids(grids_a, a, candidate.ka),
                                                 guess, registration);
       if (!r.converged) continue;
@@ -226,7 +246,8 @@ AlignmentOutcome FleetAligner::align(const std::string& reference_id, const std:
     report.strongest_clusters.push_back({clusters[c].T_a_b, clusters[c].members.size(), clusters[c].distinct_places});
   }
   std::ostringstream counts;
-  counts << report.registrations << " pairs registered, " << report.accepted << " accepted";
+  counts << report.registrations << " pairs registered" << (prior_T_a_b ? " near the prior" : "") << ", "
+         << report.accepted << " accepted";
   if (clusters.empty()) {
     report.status = AlignmentStatus::kNoAcceptedMatch;
     counts << " (min_overlap " << options_.min_overlap << ")";
@@ -242,18 +263,45 @@ AlignmentOutcome FleetAligner::align(const std::string& reference_id, const std:
   counts << ", " << clusters.size() << " frame clusters; the best has " << best.members.size() << " matches at "
          << best.distinct_places << " distinct places, the runner-up " << report.runner_up_places;
   report.match_ms = ms_since(start);
-  if (best.distinct_places < static_cast<std::size_t>(options_.min_consistent_matches)) {
-    report.status = AlignmentStatus::kTooFewConsistent;
-    report.reason = "too few consistent matches: " + counts.str() + " (" +
-                    std::to_string(options_.min_consistent_matches) + " places needed)";
-    return outcome;
-  }
-  if (static_cast<double>(report.runner_up_places) >=
-      options_.max_ambiguity_ratio * static_cast<double>(best.distinct_places)) {
-    report.status = AlignmentStatus::kAmbiguous;
-    counts << " (the runner-up must stay below " << options_.max_ambiguity_ratio << " of the best)";
-    report.reason = "ambiguous: " + counts.str();
-    return outcome;
+  if (prior_T_a_b) {
+    // Near the prior the evidence asked is that registration confirms it: a restarted robot's first
+    // keyframes see what its last ones saw, and a few metres on they overlap the reference too
+    // little to make the distinct places asked below. A slide by a bay would land far from the prior.
+    const Eigen::Isometry3d offset = prior_T_a_b->inverse() * best.T_a_b;
+    const double offset_m = offset.translation().norm();
+    const double offset_deg = std::abs(yaw_of(offset)) * 180.0 / M_PI;
+    const std::size_t rival_matches = rival ? rival->members.size() : 0;
+    counts << " (" << std::fixed << std::setprecision(2) << offset_m << " m, " << offset_deg << " deg from the prior)";
+    if (best.members.size() < static_cast<std::size_t>(options_.prior_min_consistent_matches)) {
+      report.status = AlignmentStatus::kTooFewConsistent;
+      report.reason = "too few consistent matches: " + counts.str() + " (" +
+                      std::to_string(options_.prior_min_consistent_matches) + " matches needed near the prior)";
+      return outcome;
+    }
+    if (offset_m > options_.prior_max_offset_m || offset_deg > options_.prior_max_offset_deg) {
+      report.status = AlignmentStatus::kFarFromPrior;
+      report.reason = "far from the prior: " + counts.str();
+      return outcome;
+    }
+    if (static_cast<double>(rival_matches) >= options_.max_ambiguity_ratio * static_cast<double>(best.members.size())) {
+      report.status = AlignmentStatus::kAmbiguous;
+      report.reason = "ambiguous: " + counts.str() + " (a rival frame has " + std::to_string(rival_matches) + " matches)";
+      return outcome;
+    }
+  } else {
+    if (best.distinct_places < static_cast<std::size_t>(options_.min_consistent_matches)) {
+      report.status = AlignmentStatus::kTooFewConsistent;
+      report.reason = "too few consistent matches: " + counts.str() + " (" +
+                      std::to_string(options_.min_consistent_matches) + " places needed)";
+      return outcome;
+    }
+    if (static_cast<double>(report.runner_up_places) >=
+        options_.max_ambiguity_ratio * static_cast<double>(best.distinct_places)) {
+      report.status = AlignmentStatus::kAmbiguous;
+      counts << " (the runner-up must stay below " << options_.max_ambiguity_ratio << " of the best)";
+      report.reason = "ambiguous: " + counts.str();
+      return outcome;
+    }
   }
 
   // 4. Both graphs and the consistent edges, optimised together.

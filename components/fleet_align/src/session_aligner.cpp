@@ -23,7 +23,8 @@ const places::NdtHistogram& SessionAligner::descriptor(const Keyframe& keyframe)
 }
 
 AlignmentOutcome SessionAligner::align(const std::vector<Keyframe>& fleet_keyframes,
-                                       const std::vector<Keyframe>& session_keyframes) {
+                                       const std::vector<Keyframe>& session_keyframes,
+                                       const std::optional<Eigen::Isometry3d>& prior_T_fleet_session) {
   FleetAligner aligner(options_);
   // The aligner wants increasing ids per robot: the position in each list (both are by stamp).
   const auto add = [&](const char* robot, const std::vector<Keyframe>& keyframes) {
@@ -47,7 +48,14 @@ AlignmentOutcome SessionAligner::align(const std::vector<Keyframe>& fleet_keyfra
                                                     : "too few keyframes: the session has none yet";
     return outcome;
   }
-  return aligner.align(kFleetReference, kSession);
+  if (!prior_T_fleet_session) return aligner.align(kFleetReference, kSession);
+  AlignmentOutcome near_prior = aligner.align(kFleetReference, kSession, prior_T_fleet_session);
+  if (near_prior.alignment) return near_prior;
+  AlignmentOutcome anywhere = aligner.align(kFleetReference, kSession);
+  if (anywhere.alignment) return anywhere;
+  near_prior.report.reason = "near where it was last seen: " + near_prior.report.reason +
+                             "; anywhere by descriptor: " + anywhere.report.reason;
+  return near_prior;
 }
 
 }  // namespace semmap::fleet_align

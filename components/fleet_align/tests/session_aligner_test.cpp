@@ -64,6 +64,56 @@ TEST(SessionAligner, AlignsAGrowingSessionToTheFleetMapAndComputesEachDescriptor
   EXPECT_LT(std::abs(yaw_of(error)) / kDeg, 0.3);
 }
 
+// A robot restarted where it stopped: the fleet holds its first 30 m (every metre), the new
+// session drives the next 30 m, into what nobody mapped, in a frame the robot's pose at the
+// restart defines. By descriptor alone its keyframes find no consistent frame (the pairs are far
+// apart); looked for near the last pose (here 0.6 m and 3 deg off: the last keyframe before the
+// stop is up to a metre behind), it is aligned. The scans are the system's 0.4 deg ones: at 1 deg
+// the aisle's repeating uprights leave D2D half a metre short along the aisle (measured 0.51 m).
+TEST(SessionAligner, ARestartedSessionIsFoundNearWhereTheRobotWasLastSeen) {
+  const sim::BuiltWorld world = load_world("coop_like");
+  const auto truth_fleet = route_poses(world, 0.0, 30.0, 1.0, false);
+  const std::vector<Keyframe> fleet =
+      as_fleet_keyframes(keyframes_at(world, truth_fleet, Eigen::Isometry3d::Identity(), 1, 0.4), 0);
+  const auto truth_session = route_poses(world, 30.6, 60.6, 1.0, false);
+  const Eigen::Isometry3d T_session_world = truth_session.front().inverse();  // the first keyframe is the origin
+  const std::vector<Keyframe> session =
+      as_fleet_keyframes(keyframes_at(world, truth_session, T_session_world, 2, 0.4), 1'000);
+  const Eigen::Isometry3d prior = truth_fleet.back() * level_transform(0.0, 0.0, 3.0 * kDeg);
+
+  const FleetAlignOptions defaults;
+  SessionAligner aligner(defaults);
+  const AlignmentOutcome outcome = aligner.align(fleet, session, prior);
+  std::printf("%s\n", outcome.report.reason.c_str());
+  ASSERT_TRUE(outcome.alignment) << outcome.report.reason;
+  EXPECT_NE(outcome.report.reason.find("near the prior"), std::string::npos) << outcome.report.reason;
+  const Eigen::Isometry3d error = T_session_world * outcome.alignment->T_fleet_robot;
+  std::printf("T_fleet_session error %.3f m %.3f deg\n", error.translation().norm(), std::abs(yaw_of(error)) / kDeg);
+  EXPECT_LT(error.translation().norm(), 0.15);
+  EXPECT_LT(std::abs(yaw_of(error)) / kDeg, 0.3);
+
+  // The prior off along the route (the robot drove on before the new pipeline saw its first
+  // scan, or its last keyframe was a metre back): measured aligned to 0.063 m from -1.5 to +2 m;
+  // at -2 and -3 m a slid frame and the true one both fit (ambiguous, refused); at +3 m the frame
+  // found is beyond prior_max_offset_m. Never a wrong frame accepted.
+  for (double off_m : {-3.0, -2.0, -1.5, -1.0, 1.0, 1.5, 2.0, 3.0}) {
+    const AlignmentOutcome o = aligner.align(fleet, session, truth_session.front() * level_transform(off_m, 0.0, 2.0 * kDeg));
+    std::printf("prior %+.1f m along the route: %s\n", off_m, o.report.reason.c_str());
+    if (std::abs(off_m) <= 1.5) {
+      EXPECT_TRUE(o.alignment) << off_m;
+    }
+    if (o.alignment) {
+      EXPECT_LT((T_session_world * o.alignment->T_fleet_robot).translation().norm(), 0.15) << off_m;
+    }
+  }
+  // Without the prior: no frame, or the right one (never a wrong one).
+  const AlignmentOutcome blind = aligner.align(fleet, session);
+  std::printf("without the prior: %s\n", blind.report.reason.c_str());
+  if (blind.alignment) {
+    EXPECT_LT((T_session_world * blind.alignment->T_fleet_robot).translation().norm(), 0.5);
+  }
+}
+
 TEST(SessionAligner, AnEmptyFleetOrSessionIsTooFewKeyframes) {
   const FleetAlignOptions defaults;
   SessionAligner aligner(defaults);

@@ -34,13 +34,14 @@ inline std::vector<Eigen::Isometry3d> route_poses(const sim::BuiltWorld& world, 
   return poses;
 }
 
-// One keyframe per pose, its T_map_sensor = T_own_world * the true pose (the robot's own frame).
+// One keyframe per pose (a VLP-16-like lidar at azimuth_step_deg), its T_map_sensor = T_own_world * the true pose (the robot's own frame).
 inline std::vector<AlignmentKeyframe> keyframes_at(const sim::BuiltWorld& world,
                                                    const std::vector<Eigen::Isometry3d>& T_world_sensor,
-                                                   const Eigen::Isometry3d& T_own_world, std::uint32_t seed) {
+                                                   const Eigen::Isometry3d& T_own_world, std::uint32_t seed,
+                                                   double azimuth_step_deg = 1.0) {
   const sim::Raycaster raycaster(world.boxes);
   sim::LidarOptions lidar;
-  lidar.azimuth_step_deg = 1.0;  // 5,760 rays: keeps the tests quick
+  lidar.azimuth_step_deg = azimuth_step_deg;  // 1 deg: 5,760 rays, keeps the tests quick
   std::mt19937 rng(seed);
   std::vector<AlignmentKeyframe> out;
   for (std::size_t k = 0; k < T_world_sensor.size(); ++k) {

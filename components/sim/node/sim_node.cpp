@@ -88,6 +88,9 @@ class SimNode : public runtime::Component {
     for (std::size_t i = 0; i < simulation_->step_count(); ++i) {
       if (!worker_.sleep_until(next)) return;
       next += period;
+      // Stalled (the process stopped, or a slow machine) by over a second: go on at the pace
+      // from now instead of publishing the backlog in a burst no reader would keep up with.
+      if (std::chrono::steady_clock::now() > next + std::chrono::seconds(1)) next = std::chrono::steady_clock::now();
       const RobotFrame frame = std::move(simulation_->step(i).front());
       runtime::to_msg(frame.scan, robot, scan_msg);
       const msg::Odometry odometry = runtime::to_odometry_msg(robot, frame.stamp_ns, "odom", "sensor", frame.T_odom_sensor,

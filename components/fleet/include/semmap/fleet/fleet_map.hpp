@@ -75,6 +75,10 @@ class FleetMap {
   };
   std::vector<SessionKey> unaligned_sessions() const;
   std::vector<Keyframe> session_keyframes(const SessionKey& key) const;
+  // Where a later session is expected to start: the fleet pose (T_fleet_sensor) of the robot's
+  // latest keyframe in an earlier session whose frame is known. A restarted pipeline's map frame
+  // is the sensor pose of its first keyframe, so this is a prior for its T_fleet_sessionmap.
+  std::optional<Eigen::Isometry3d> last_pose_before(const SessionKey& key) const;
   // Every keyframe in the fleet frame (graph pose, else odometry), by fleet stamp.
   std::vector<Keyframe> fleet_keyframes() const;
 

@@ -64,6 +64,19 @@ struct FleetAlignOptions {
   double chain_sigma_rotation_rad = 0.005;    // rad
   // SE(2): graphs when no robot graph is given, and planar registration (z, roll, pitch kept).
   bool planar = false;
+  // With a prior frame (a restarted robot, first looked for where it was last seen): the reference
+  // keyframes within this distance of each keyframe's place under the prior are its candidates (m).
+  double prior_search_radius_m = 15.0;
+  // Near the prior, the frame is accepted when this many pairs agree (count), no rival frame is
+  // supported nearly as well (max_ambiguity_ratio, on matches) and the frame is within these
+  // offsets of the prior. A restarted robot stops where its pipeline died, so its new session
+  // starts within about a keyframe spacing of its last pose (the rejoin test: 0.2-1.6 m). On
+  // coop_like (session_aligner_test) priors -1.5..+2 m off along the route aligned to 0.06 m;
+  // at -2 and -3 m a frame slid by a bay was the strongest and was refused only as ambiguous, so
+  // the registration's basin, not this bound, is what limits how wrong a prior may be.
+  int prior_min_consistent_matches = 2;
+  double prior_max_offset_m = 2.5;    // m
+  double prior_max_offset_deg = 10.0; // deg
   pose_graph::OptimizerOptions optimizer = [] {
     pose_graph::OptimizerOptions o;
     o.init = pose_graph::OptimizerOptions::Init::kAsGiven;  // b from the cluster's T_a_b
@@ -90,6 +103,7 @@ enum class AlignmentStatus {
   kNoAcceptedMatch,     // no pair registration passed
   kTooFewConsistent,    // the best cluster has fewer than min_consistent_matches distinct places
   kAmbiguous,           // a second frame is supported almost as well
+  kFarFromPrior,        // near a prior: the frame the pairs agree on is not near it
 };
 const char* to_string(AlignmentStatus status);
 
@@ -164,8 +178,11 @@ class FleetAligner {
   const FleetAlignOptions& options() const { return options_; }
 
   // Robot `robot_id` in the frame of `reference_id` (the fleet frame). Throws std::invalid_argument
-  // for an unknown robot or a robot aligned to itself.
-  AlignmentOutcome align(const std::string& reference_id, const std::string& robot_id) const;
+  // for an unknown robot or a robot aligned to itself. With prior_T_a_b the candidates are the
+  // reference keyframes near each keyframe's place under the prior, each registered once from the
+  // prior's relative pose (no descriptor, no yaw hypotheses); the checks after are the same.
+  AlignmentOutcome align(const std::string& reference_id, const std::string& robot_id,
+                         const std::optional<Eigen::Isometry3d>& prior_T_a_b = std::nullopt) const;
 
  private:
   struct StoredKeyframe {

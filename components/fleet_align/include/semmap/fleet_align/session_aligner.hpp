@@ -6,6 +6,7 @@
 // NDT histogram is computed once.
 
 #include <cstdint>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -22,7 +23,11 @@ class SessionAligner {
   // fleet_keyframes: T_odom_sensor in the fleet frame; session_keyframes: in the session's own map
   // frame; both by stamp, with fleet-unique ids. The reference's chain edges join keyframes of
   // different robots: they hold the fleet map as it is while the session's frame is fitted.
-  AlignmentOutcome align(const std::vector<Keyframe>& fleet_keyframes, const std::vector<Keyframe>& session_keyframes);
+  // prior_T_fleet_session: where the session is expected (a restarted robot: its last pose before
+  // the restart, as a robot stops when its pipeline dies); looked for there first, then anywhere
+  // by descriptor, and the reason names both tries when neither aligns.
+  AlignmentOutcome align(const std::vector<Keyframe>& fleet_keyframes, const std::vector<Keyframe>& session_keyframes,
+                         const std::optional<Eigen::Isometry3d>& prior_T_fleet_session = std::nullopt);
 
   // Descriptors kept (one per fleet keyframe id seen).
   std::size_t cached_descriptors() const { return descriptors_.size(); }
