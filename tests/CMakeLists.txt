@@ -30,7 +30,7 @@ if(TARGET multihost_tests)
 endif()
 
 # The fleet map: two simulated robots and the fleet under the launcher.
-semmap_add_test(fleet_system_tests SOURCES fleet_system_test.cpp fleet_rejoin_test.cpp
+semmap_add_test(fleet_system_tests SOURCES fleet_system_test.cpp fleet_rejoin_test.cpp fleet_align_system_test.cpp
   LIBS semmap_test_harness semmap::core LABELS system TIMEOUT 180 COST 60)
 if(TARGET fleet_system_tests)
   add_dependencies(fleet_system_tests semmap-launch)
