@@ -31,25 +31,26 @@ using namespace std::chrono_literals;
 
 #ifdef SEMMAP_HAVE_CYCLONE
 
-// The instance the client collects. Until the fleet_map component publishes the merged map as
-// robot_id "fleet", the test reads a robot's own maps; switching to the fleet map is this line.
-const std::string kRobotId = "robot1";
+// The instance the client collects: the fleet map (robot_id "fleet"), as a fleet manager reads it,
+// built by fleet_map from one simulated robot's pipeline (kPipelineRobot).
+const std::string kRobotId = "fleet";
+const std::string kPipelineRobot = "robot1";
 
 std::string client_path(const std::string& variant = "") {
   return std::string(SEMMAP_BINARY_DIR) + "/bin/semmap_cyclone_client" + variant;
 }
 
-// A short simulated run whose map topics are final when the simulator is done: the pose graph
-// publishes its map after every keyframe (map_period_s 0), shelves and occupancy publish every
-// change (period 0), so nothing is left to publish on stop and what a component writes on stop
+// A short simulated run whose map topics are final when the simulator is done: the fleet map
+// publishes its merged cloud after every change (map_period_s 0), shelves and occupancy publish
+// every change (period 0), so nothing is left to publish on stop and what a component writes on stop
 // is its last published sample. run_until_done + linger bounds the run if the test dies.
 std::string write_launch_config(const std::string& dir) {
   const std::string world = std::string(SEMMAP_SOURCE_DIR) + "/config/worlds/coop_like.yaml";
   const std::string site = std::string(SEMMAP_SOURCE_DIR) + "/config/sites/coop.yaml";
   write_file(dir + "/launch.yaml",
-             "launch: {run_until_done: [" + kRobotId + "/sim], linger_s: 60}\n"
+             "launch: {run_until_done: [" + kPipelineRobot + "/sim], linger_s: 60}\n"
              "robots:\n"
-             "  - id: " + kRobotId + "\n"
+             "  - id: " + kPipelineRobot + "\n"
              "    components:\n"
              "      - type: sim\n"
              "        process: own\n"
@@ -60,9 +61,16 @@ std::string write_launch_config(const std::string& dir) {
              "          simulation: {duration_s: 12, lidar: {azimuth_step_deg: 0.4}}\n"
              "      - type: odometry\n"
              "        process: own\n"
-             "        params: {wait_for_keyframe_readers: 2}\n"
+             "        params: {wait_for_keyframe_readers: 3}\n"  // its pose graph, fleet_map, the fleet's occupancy
              "      - type: pose_graph\n"
-             "        params: {map_period_s: 0}\n"
+             "  - id: " + kRobotId + "\n"
+             "    components:\n"
+             "      - type: fleet_map\n"
+             "        params:\n"
+             "          robots: [{id: " + kPipelineRobot + ", T_fleet_robotmap: {x_m: 3, y_m: 2.775, z_m: 1.2}, people_frame: fleet}]\n"
+             "          map_period_s: 0\n"  // the merged cloud after every change
+             "          republish_scans: false\n"
+             "          wait_for_keyframe_readers: 3\n"  // its own reader, the fleet's occupancy, robot1's pose graph
              "      - type: shelves\n"
              "        params: {site: " + site + ", period_s: 0, out_dir: " + dir + "/shelves}\n"
              "      - type: occupancy\n"
@@ -71,8 +79,9 @@ std::string write_launch_config(const std::string& dir) {
 }
 
 // The number after `label` in the launcher's stop summary of `component`, e.g. "grid v10".
-std::optional<unsigned long> stop_figure(const std::string& log, const std::string& component, const std::string& label) {
-  const std::regex pattern("summary: " + kRobotId + "/" + component + " stopped: [^\\n]*?" + label + "([0-9]+)");
+std::optional<unsigned long> stop_figure(const std::string& log, const std::string& robot, const std::string& component,
+                                        const std::string& label) {
+  const std::regex pattern("summary: " + robot + "/" + component + " stopped: [^\\n]*?" + label + "([0-9]+)");
   std::smatch match;
   if (!std::regex_search(log, match, pattern)) return std::nullopt;
   return std::stoul(match[1]);
@@ -82,7 +91,7 @@ std::optional<unsigned long> stop_figure(const std::string& log, const std::stri
 // shelves component logs every detection and the occupancy component every rebuild, so by then
 // the last keyframe's map and detection are out (or the client's quiet_s catches the tail).
 bool wait_until_mapped(LaunchedProcess& semmap) {
-  if (!eventually([&] { return semmap.log().find(kRobotId + "/sim: done") != std::string::npos; }, 90s)) return false;
+  if (!eventually([&] { return semmap.log().find(kPipelineRobot + "/sim: done") != std::string::npos; }, 90s)) return false;
   std::string seen = semmap.log();
   auto still_since = std::chrono::steady_clock::now();
   return eventually(
@@ -135,13 +144,13 @@ TEST(InteropCyclone, LateCycloneClientGetsTheFinalMapsAtOnce) {
             << slots.at("first_sample_s") << " s, " << slots.at("samples") << " sample(s)\n";
 
   // The versions the components ended with.
-  const auto grid_version = stop_figure(semmap.log(), "occupancy", "grid v");
-  const auto slots_version = stop_figure(semmap.log(), "shelves", "pick-slots, v");
+  const auto grid_version = stop_figure(semmap.log(), kRobotId, "occupancy", "grid v");
+  const auto slots_version = stop_figure(semmap.log(), kRobotId, "shelves", "pick-slots, v");
   ASSERT_TRUE(grid_version && slots_version) << semmap.log();
   EXPECT_EQ(occupancy.at("latest").at("version").get<unsigned long>(), *grid_version) << summary.dump(1);
   EXPECT_EQ(slots.at("latest").at("version").get<unsigned long>(), *slots_version) << summary.dump(1);
-  // The grid is over every keyframe of the pose graph.
-  const auto keyframes = stop_figure(semmap.log(), "pose_graph", "");
+  // The fleet's grid is over every keyframe of robot1's pose graph.
+  const auto keyframes = stop_figure(semmap.log(), kPipelineRobot, "pose_graph", "");
   ASSERT_TRUE(keyframes) << semmap.log();
   EXPECT_EQ(occupancy.at("latest").at("keyframes").get<unsigned long>(), *keyframes) << summary.dump(1);
   EXPECT_EQ(occupancy.at("latest").at("robot_id"), kRobotId);
