@@ -184,14 +184,18 @@ TEST(FleetRejoin, AKilledRobotPipelineRestartsAndTheFleetMapKeepsAndRealignsIt) 
 
   // The new session joined: poses after the kill, each near its truth.
   std::size_t rejoined = 0;
-  double sum_squared = 0.0, worst_m = 0.0;
+  double sum_squared = 0.0, sum_squared_new = 0.0, worst_m = 0.0, worst_new_m = 0.0;
   for (const auto& [stamp, p] : after) {
     const Eigen::Vector3d* t = truth_at(truth, stamp);
     ASSERT_NE(t, nullptr) << "robot1 fleet pose at " << stamp << " ns has no truth";
     const double e = (p - *t).norm();
     worst_m = std::max(worst_m, e);
     sum_squared += e * e;
-    if (before.empty() || stamp > before.rbegin()->first) ++rejoined;
+    if (before.empty() || stamp > before.rbegin()->first) {
+      ++rejoined;
+      sum_squared_new += e * e;
+      worst_new_m = std::max(worst_new_m, e);
+    }
   }
   // How far the robot was from its last merged keyframe when the new session began (the prior's
   // error before registration): from the truth at the two stamps.
@@ -205,14 +209,19 @@ TEST(FleetRejoin, AKilledRobotPipelineRestartsAndTheFleetMapKeepsAndRealignsIt) 
     }
   }
   const double rms_m = std::sqrt(sum_squared / static_cast<double>(std::max<std::size_t>(1, after.size())));
+  const double rms_new_m = std::sqrt(sum_squared_new / static_cast<double>(std::max<std::size_t>(1, rejoined)));
   std::printf("robot1 in the fleet: %zu poses before the kill, %zu of them kept; %zu after the restart, the first "
-              "%.1f s after the kill; all %zu against the truth: RMS %.3f m, worst %.3f m\n",
-              before.size(), kept, rejoined, rejoin_s, after.size(), rms_m, worst_m);
+              "%.1f s after the kill; against the truth: all %zu RMS %.3f m, worst %.3f m; the new session's RMS "
+              "%.3f m, worst %.3f m\n",
+              before.size(), kept, rejoined, rejoin_s, after.size(), rms_m, worst_m, rms_new_m, worst_new_m);
   EXPECT_GE(rejoined, 8u) << "the restarted session's keyframes were released into the fleet map\n" << log;
-  // Session 1: its own drift over ~12 m (the fleet system test: 0.05 m RMS). Session 2: the
-  // alignment's error (0.03 m in SessionAligner's test) plus its own drift.
+  // The new session: the alignment's error (0.06 m in SessionAligner's restart test) plus its own
+  // drift over ~25 m, worse with scans dropped on a loaded machine (the scans are a KEEP_LAST
+  // stream here); measured 0.093 and 0.146 m RMS (0.13 / 0.18 m worst) beside a CI build. The
+  // single-robot system test allows 0.2 m ATE after fitting; here nothing is fitted.
+  EXPECT_LT(rms_new_m, 0.2);
+  EXPECT_LT(worst_new_m, 0.35);
   EXPECT_LT(rms_m, 0.2);
-  EXPECT_LT(worst_m, 0.4);
   fs::remove_all(dir);
 }
 

@@ -123,7 +123,8 @@ class FleetMapNode : public runtime::Component {
   }
 
   void stop() override {
-    align_worker_.stop();  // an alignment under way finishes first (seconds at most)
+    align_stopping_ = true;  // a try under way ends at its next pair registration
+    align_worker_.stop();
     keyframe_reader_.reset();
     poses_reader_.reset();
     people_reader_.reset();
@@ -224,40 +225,52 @@ class FleetMapNode : public runtime::Component {
     return "robot '" + key.robot_id + "'" + (key.session == 0 ? "" : " (session " + std::to_string(key.session + 1) + ")");
   }
 
-  // The alignment thread: every period, the oldest session that grew since its last try is
-  // aligned to the fleet map as it is then. The merge goes on meanwhile: the fleet map is locked
-  // only to copy the keyframes out and to set the frame found.
+  // The alignment thread: every period, of the sessions that grew (or whose fleet map grew by
+  // kRetryAfterFleetKeyframes) since their last try, the one tried longest ago is aligned to the
+  // fleet map as it is then, so no session that never aligns starves the others. The merge goes
+  // on meanwhile: the fleet map is locked only to copy the keyframes out and to set the frame.
+  // A try that throws is logged and counted as failed; the thread goes on.
   void align_sessions() {
+    static constexpr std::size_t kRetryAfterFleetKeyframes = 10;
+    struct Tried {
+      std::size_t session_keyframes = 0, fleet_keyframes = 0;
+      std::uint64_t turn = 0;  // when it was last tried (0: never)
+    };
     fleet_align::SessionAligner aligner(align_options_);
-    std::map<std::string, std::size_t> tried_at;  // session name -> its keyframe count at the last try
+    std::map<std::string, Tried> tried;  // by session name
+    std::uint64_t turn = 0;
     const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
         std::chrono::duration<double>(align_period_s_));
-    try {
-      while (align_worker_.sleep_until(std::chrono::steady_clock::now() + period)) {
-        std::optional<FleetMap::SessionKey> key;
-        std::vector<Keyframe> reference, session;
-        std::optional<Eigen::Isometry3d> prior;
+    while (align_worker_.sleep_until(std::chrono::steady_clock::now() + period)) {
+      std::optional<FleetMap::SessionKey> key;
+      std::vector<Keyframe> reference, session;
+      std::optional<Eigen::Isometry3d> prior;
+      try {
         {
           std::lock_guard<std::mutex> lock(fleet_mutex_);
+          const std::size_t fleet_keyframes = fleet_->keyframes();
           for (const FleetMap::SessionKey& candidate : fleet_->unaligned_sessions()) {
-            std::vector<Keyframe> own = fleet_->session_keyframes(candidate);
-            if (own.empty() || tried_at[session_name(candidate)] == own.size()) continue;
-            key = candidate;
-            session = std::move(own);
-            break;
+            const Tried& t = tried[session_name(candidate)];
+            const std::size_t own = fleet_->session_keyframes_count(candidate);
+            const bool grew = own > t.session_keyframes || fleet_keyframes >= t.fleet_keyframes + kRetryAfterFleetKeyframes;
+            if (own == 0 || !grew) continue;
+            if (!key || t.turn < tried[session_name(*key)].turn) key = candidate;
           }
           if (!key) continue;
+          session = fleet_->session_keyframes(*key);
           reference = fleet_->fleet_keyframes();
           prior = fleet_->last_pose_before(*key);
           if (reference.empty() && !any_frame_configured()) {
-            // No robot has a frame: the first session seen defines the fleet frame.
+            // No robot has a frame: the first unaligned session (config order) defines the fleet frame.
             context_->logger.info(session_name(*key) + " defines the fleet frame (no robot has a configured frame)");
             apply_frame(*key, Eigen::Isometry3d::Identity());
             continue;
           }
         }
-        tried_at[session_name(*key)] = session.size();
-        const fleet_align::AlignmentOutcome outcome = aligner.align(reference, session, prior);
+        tried[session_name(*key)] = Tried{session.size(), reference.size(), ++turn};
+        const fleet_align::AlignmentOutcome outcome =
+            aligner.align(reference, session, prior, [this] { return align_stopping_.load(); });
+        if (align_stopping_) return;
         {
           std::lock_guard<std::mutex> lock(fleet_mutex_);
           last_alignment_[session_name(*key)] = outcome.report.reason;
@@ -275,9 +288,12 @@ class FleetMapNode : public runtime::Component {
                               ", " + format_number(outcome.report.match_ms + outcome.report.optimize_ms) + " ms)");
         std::lock_guard<std::mutex> lock(fleet_mutex_);
         apply_frame(*key, T);
+      } catch (const std::exception& e) {
+        const std::string name = key ? session_name(*key) : std::string("a session");
+        context_->logger.warn("alignment of " + name + " failed: " + e.what() + "; it stays held");
+        std::lock_guard<std::mutex> lock(fleet_mutex_);
+        if (key) last_alignment_[name] = std::string("failed: ") + e.what();
       }
-    } catch (const std::exception& e) {
-      report_failure(std::string("fleet_map alignment: ") + e.what());
     }
   }
 
@@ -413,15 +429,17 @@ class FleetMapNode : public runtime::Component {
   msg::Keyframe keyframe_msg_;
   msg::PointCloud map_msg_;
   msg::PointCloud scan_msg_;
-  runtime::Worker worker_;
-  runtime::Worker align_worker_;
   // Guards fleet_, people_, the message buffers and the writers' use between the merge and the
   // alignment threads.
   std::mutex fleet_mutex_;
   std::map<std::string, std::string> last_alignment_;  // session name -> the last try's reason
+  std::atomic<bool> align_stopping_{false};
   std::uint64_t map_version_ = 0;
   mutable std::mutex progress_mutex_;
   std::string progress_;
+  // Last: destroyed first, so their threads never outlive what they use.
+  runtime::Worker worker_;
+  runtime::Worker align_worker_;
 };
 
 }  // namespace

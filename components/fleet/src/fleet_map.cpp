@@ -49,22 +49,38 @@ std::vector<Keyframe> FleetMap::add_keyframe(const std::string& robot_id, Keyfra
   const std::int64_t robot_stamp = keyframe.stamp_ns;
   auto it = state.by_robot_stamp.find(robot_stamp);
   if (it == state.by_robot_stamp.end()) {
+    std::size_t session_index = 0;
     if (state.sessions.empty()) {
-      state.sessions.emplace_back();
+      state.sessions.push_back(Session{std::nullopt, 0, 0, robot_stamp});
+    } else if (robot_stamp < state.sessions.back().first_stamp_ns) {
+      // Older than the current session: a late keyframe of an earlier run (the killed pipeline's
+      // last one, delivered after the new run's first). It belongs to the session of its time.
+      session_index = state.sessions.size() - 1;
+      while (session_index > 0 && robot_stamp < state.sessions[session_index].first_stamp_ns) --session_index;
     } else if (keyframe.id <= state.sessions.back().max_keyframe_id) {
-      // The robot's ids start again: its pipeline restarted in a new, unknown odometry frame.
-      Session next;
-      next.id_offset = state.sessions.back().id_offset + state.sessions.back().max_keyframe_id + 1;
-      state.sessions.push_back(next);
+      // The robot's ids start again: its pipeline restarted in a new, unknown odometry frame. Its
+      // block of fleet ids starts kSessionIdGap after the last session's highest, so that late
+      // keyframes of that session still fit in its own block.
+      const Session& last = state.sessions.back();
+      state.sessions.push_back(
+          Session{std::nullopt, last.id_offset + last.max_keyframe_id + 1 + kSessionIdGap, 0, robot_stamp});
+      session_index = state.sessions.size() - 1;
+    } else {
+      session_index = state.sessions.size() - 1;
     }
-    Session& session = state.sessions.back();
+    Session& session = state.sessions[session_index];
+    if (session_index + 1 < state.sessions.size() &&
+        session.id_offset + keyframe.id >= state.sessions[session_index + 1].id_offset) {
+      throw std::out_of_range("fleet map: robot '" + robot_id + "': a late keyframe " + std::to_string(keyframe.id) +
+                              " of an earlier session does not fit before the next session's fleet ids");
+    }
     session.max_keyframe_id = std::max(session.max_keyframe_id, keyframe.id);
     const std::uint64_t id = ids_.fleet_id(robot->index, session.id_offset + keyframe.id);
     keyframe.id = id;
     keyframe.stamp_ns = unique_stamp(robot_stamp);
     keyframe.cloud.stamp_ns = keyframe.stamp_ns;
     keyframe.cloud.seq = id;
-    it = state.by_robot_stamp.emplace(robot_stamp, Held{std::move(keyframe), std::nullopt, state.sessions.size() - 1})
+    it = state.by_robot_stamp.emplace(robot_stamp, Held{std::move(keyframe), std::nullopt, session_index})
              .first;
   } else {
     // The same keyframe again (a republication): keep its fleet id and stamp, take the new cloud.
@@ -147,6 +163,14 @@ std::vector<Keyframe> FleetMap::session_keyframes(const SessionKey& key) const {
     out.push_back(std::move(keyframe));
   }
   return out;
+}
+
+std::size_t FleetMap::session_keyframes_count(const SessionKey& key) const {
+  const auto state = robots_.find(key.robot_id);
+  if (state == robots_.end()) return 0;
+  std::size_t count = 0;
+  for (const auto& [stamp, held] : state->second.by_robot_stamp) count += held.session == key.session;
+  return count;
 }
 
 std::optional<Eigen::Isometry3d> FleetMap::last_pose_before(const SessionKey& key) const {

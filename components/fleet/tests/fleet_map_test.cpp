@@ -228,14 +228,14 @@ TEST(FleetMap, ARestartedRobotOpensASessionHeldUntilAlignedAndKeepsWhatWasMerged
   EXPECT_FALSE(fleet.last_pose_before({"robot1", 0}));
   const std::vector<Keyframe> own = fleet.session_keyframes(unaligned[0]);
   ASSERT_EQ(own.size(), 2u);
-  EXPECT_EQ(own[0].id, 2u) << "after the first session's ids 0 and 1";
+  EXPECT_EQ(own[0].id, 1002u) << "after the first session's ids 0 and 1 and the gap for late ones";
   EXPECT_NEAR(own[1].T_odom_sensor.translation().x(), 0.9, 1e-12) << "the session's graph pose";
 
   EXPECT_THROW(fleet.set_session_frame("robot1", 2, Eigen::Isometry3d::Identity()), std::invalid_argument);
   EXPECT_THROW(fleet.set_session_frame("robot9", 1, Eigen::Isometry3d::Identity()), std::invalid_argument);
   const std::vector<Keyframe> released = fleet.set_session_frame("robot1", 1, planar_frame(20, 2, 1.2, 0.0));
   ASSERT_EQ(released.size(), 2u);
-  EXPECT_EQ(released[1].id, 3u);
+  EXPECT_EQ(released[1].id, 1003u);
   EXPECT_TRUE(released[1].T_odom_sensor.translation().isApprox(Eigen::Vector3d(20.9, 2, 1.2)));
   poses = fleet.poses();
   ASSERT_EQ(poses.size(), 4u);
@@ -246,6 +246,27 @@ TEST(FleetMap, ARestartedRobotOpensASessionHeldUntilAlignedAndKeepsWhatWasMerged
   const auto people = fleet.people_in_fleet("robot1", {{1.0, 0.0}});
   ASSERT_TRUE(people);
   EXPECT_TRUE((*people)[0].isApprox(Eigen::Vector2d(21, 2))) << "in the current session's frame";
+}
+
+TEST(FleetMap, ALateKeyframeOfTheKilledRunJoinsItsOwnSessionWithItsOwnId) {
+  FleetMap fleet(two_robots());
+  fleet.add_keyframe("robot1", keyframe(0, 10, 0.0));
+  fleet.add_keyframe("robot1", keyframe(1, 20, 1.0));
+  EXPECT_TRUE(fleet.add_keyframe("robot1", keyframe(0, 40, 0.0)).empty()) << "the restarted run's first";
+  // The killed run's keyframe 2 (stamp 30) arrives after it: session 1, its frame known, id 2.
+  const std::vector<Keyframe> late = fleet.add_keyframe("robot1", keyframe(2, 30, 2.0));
+  ASSERT_EQ(late.size(), 1u);
+  EXPECT_EQ(late[0].id, 2u);
+  EXPECT_TRUE(late[0].T_odom_sensor.translation().isApprox(Eigen::Vector3d(5, 2, 1.2)));
+  // The new run's keyframe 2 gets an id of its own block.
+  fleet.add_keyframe("robot1", keyframe(1, 50, 1.0));
+  fleet.add_keyframe("robot1", keyframe(2, 60, 2.0));
+  const std::vector<Keyframe> own = fleet.session_keyframes({"robot1", 1});
+  ASSERT_EQ(own.size(), 3u);
+  EXPECT_EQ(own[2].id, 1004u) << "1 (session 1's highest when it closed) + 1 + the gap + its id 2";
+  EXPECT_EQ(fleet.status()[0].sessions, 2u);
+  EXPECT_EQ(fleet.status()[0].keyframes, 3u);
+  EXPECT_EQ(fleet.status()[0].held, 3u);
 }
 
 }  // namespace

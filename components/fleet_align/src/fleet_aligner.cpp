@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -40,6 +41,7 @@ const char* to_string(AlignmentStatus status) {
     case AlignmentStatus::kTooFewConsistent: return "too few consistent matches";
     case AlignmentStatus::kAmbiguous: return "ambiguous";
     case AlignmentStatus::kFarFromPrior: return "far from the prior";
+    case AlignmentStatus::kCancelled: return "cancelled";
   }
   return "unknown";
 }
@@ -120,7 +122,8 @@ PoseGraph FleetAligner::graph_of(const Robot& robot) const {
 }
 
 AlignmentOutcome FleetAligner::align(const std::string& reference_id, const std::string& robot_id,
-                                     const std::optional<Eigen::Isometry3d>& prior_T_a_b) const {
+                                     const std::optional<Eigen::Isometry3d>& prior_T_a_b,
+                                     const std::function<bool()>& cancelled) const {
   const auto start = std::chrono::steady_clock::now();
   if (reference_id == robot_id) throw std::invalid_argument("fleet_align: robot " + robot_id + " aligned to itself");
   const auto ia = robots_.find(reference_id);
@@ -195,6 +198,12 @@ AlignmentOutcome FleetAligner::align(const std::string& reference_id, const std:
   std::vector<FrameHypothesis> frames;
   std::vector<std::size_t> frame_pair;  // frames[i] came from report.pairs[frame_pair[i]]
   for (const Candidate& candidate : candidates) {
+    if (cancelled && cancelled()) {
+      report.status = AlignmentStatus::kCancelled;
+      report.reason = "cancelled after " + std::to_string(report.pairs.size()) + " pair registrations";
+      report.match_ms = ms_since(start);
+      return outcome;
+    }
     const StoredKeyframe& ka = a.keyframes[candidate.ka];
     const StoredKeyframe& kb = b.keyframes[candidate.kb];
     PairRegistration pair;
@@ -271,11 +280,15 @@ AlignmentOutcome FleetAligner::align(const std::string& reference_id, const std:
     const double offset_m = offset.translation().norm();
     const double offset_deg = std::abs(yaw_of(offset)) * 180.0 / M_PI;
     const std::size_t rival_matches = rival ? rival->members.size() : 0;
-    counts << " (" << std::fixed << std::setprecision(2) << offset_m << " m, " << offset_deg << " deg from the prior)";
-    if (best.members.size() < static_cast<std::size_t>(options_.prior_min_consistent_matches)) {
+    // Pairs of one keyframe of b with neighbouring reference keyframes are one piece of evidence.
+    std::set<std::size_t> keyframes_b;
+    for (std::size_t m : best.members) keyframes_b.insert(report.pairs[frame_pair[m]].keyframe_b);
+    counts << " of " << keyframes_b.size() << " keyframes (" << std::fixed << std::setprecision(2) << offset_m
+           << " m, " << offset_deg << " deg from the prior)";
+    if (keyframes_b.size() < static_cast<std::size_t>(options_.prior_min_consistent_matches)) {
       report.status = AlignmentStatus::kTooFewConsistent;
       report.reason = "too few consistent matches: " + counts.str() + " (" +
-                      std::to_string(options_.prior_min_consistent_matches) + " matches needed near the prior)";
+                      std::to_string(options_.prior_min_consistent_matches) + " keyframes needed near the prior)";
       return outcome;
     }
     if (offset_m > options_.prior_max_offset_m || offset_deg > options_.prior_max_offset_deg) {

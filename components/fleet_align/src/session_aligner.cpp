@@ -16,15 +16,19 @@ SessionAligner::SessionAligner(const FleetAlignOptions& options) : options_(opti
 
 const places::NdtHistogram& SessionAligner::descriptor(const Keyframe& keyframe) {
   auto it = descriptors_.find(keyframe.id);
-  if (it == descriptors_.end()) {
-    it = descriptors_.emplace(keyframe.id, places::ndt_histogram(keyframe.cloud, options_.descriptor)).first;
+  // A republished keyframe keeps its id and may bring another cloud: recomputed then.
+  if (it == descriptors_.end() || it->second.points != keyframe.cloud.size()) {
+    it = descriptors_.insert_or_assign(keyframe.id, Cached{keyframe.cloud.size(),
+                                                           places::ndt_histogram(keyframe.cloud, options_.descriptor)})
+             .first;
   }
-  return it->second;
+  return it->second.descriptor;
 }
 
 AlignmentOutcome SessionAligner::align(const std::vector<Keyframe>& fleet_keyframes,
                                        const std::vector<Keyframe>& session_keyframes,
-                                       const std::optional<Eigen::Isometry3d>& prior_T_fleet_session) {
+                                       const std::optional<Eigen::Isometry3d>& prior_T_fleet_session,
+                                       const std::function<bool()>& cancelled) {
   FleetAligner aligner(options_);
   // The aligner wants increasing ids per robot: the position in each list (both are by stamp).
   const auto add = [&](const char* robot, const std::vector<Keyframe>& keyframes) {
@@ -48,11 +52,11 @@ AlignmentOutcome SessionAligner::align(const std::vector<Keyframe>& fleet_keyfra
                                                     : "too few keyframes: the session has none yet";
     return outcome;
   }
-  if (!prior_T_fleet_session) return aligner.align(kFleetReference, kSession);
-  AlignmentOutcome near_prior = aligner.align(kFleetReference, kSession, prior_T_fleet_session);
-  if (near_prior.alignment) return near_prior;
-  AlignmentOutcome anywhere = aligner.align(kFleetReference, kSession);
-  if (anywhere.alignment) return anywhere;
+  if (!prior_T_fleet_session) return aligner.align(kFleetReference, kSession, std::nullopt, cancelled);
+  AlignmentOutcome near_prior = aligner.align(kFleetReference, kSession, prior_T_fleet_session, cancelled);
+  if (near_prior.alignment || near_prior.report.status == AlignmentStatus::kCancelled) return near_prior;
+  AlignmentOutcome anywhere = aligner.align(kFleetReference, kSession, std::nullopt, cancelled);
+  if (anywhere.alignment || anywhere.report.status == AlignmentStatus::kCancelled) return anywhere;
   near_prior.report.reason = "near where it was last seen: " + near_prior.report.reason +
                              "; anywhere by descriptor: " + anywhere.report.reason;
   return near_prior;

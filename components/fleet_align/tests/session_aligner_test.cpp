@@ -110,8 +110,14 @@ TEST(SessionAligner, ARestartedSessionIsFoundNearWhereTheRobotWasLastSeen) {
   const AlignmentOutcome blind = aligner.align(fleet, session);
   std::printf("without the prior: %s\n", blind.report.reason.c_str());
   if (blind.alignment) {
-    EXPECT_LT((T_session_world * blind.alignment->T_fleet_robot).translation().norm(), 0.5);
+    EXPECT_LT((T_session_world * blind.alignment->T_fleet_robot).translation().norm(), 0.15);
   }
+
+  // Cancelled: ends before the first registration, no frame.
+  const AlignmentOutcome cancelled = aligner.align(fleet, session, prior, [] { return true; });
+  EXPECT_EQ(cancelled.report.status, AlignmentStatus::kCancelled);
+  EXPECT_FALSE(cancelled.alignment);
+  EXPECT_EQ(cancelled.report.registrations, 0u);
 }
 
 TEST(SessionAligner, AnEmptyFleetOrSessionIsTooFewKeyframes) {

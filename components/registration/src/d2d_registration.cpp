@@ -50,6 +50,10 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 // MatrixXd solver instance shared with prebuilt Ceres code (under AddressSanitizer Eigen frees its
 // own allocations by hand while Ceres's copy of SelfAdjointEigenSolver<MatrixXd> used plain malloc).
 using VectorActive = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+#if defined(__SANITIZE_ADDRESS__) && EIGEN_MALLOC_ALREADY_ALIGNED
+// The sanitizer build tells Eigen that malloc aligns (cmake/SemmapTargets.cmake): true for 16 bytes.
+static_assert(EIGEN_MAX_ALIGN_BYTES <= 16, "EIGEN_MALLOC_ALREADY_ALIGNED=1 needs malloc's 16-byte alignment to be enough");
+#endif
 using MatrixActive = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
 
 Eigen::Matrix3d skew(const Eigen::Vector3d& v) {

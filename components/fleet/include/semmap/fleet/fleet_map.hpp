@@ -10,7 +10,9 @@
 // Sessions: a robot whose pipeline restarts (a killed process, a reboot) starts a new odometry
 // frame and counts keyframe ids from 0 again. A keyframe with a new stamp and an id not above the
 // robot's last one opens a new session: its own map frame, unknown until an alignment sets it
-// (set_session_frame), and its own block of fleet ids after the previous session's. What the
+// (set_session_frame), and its own block of fleet ids after the previous session's (with a gap
+// of kSessionIdGap for late keyframes). A keyframe stamped before the current session began is a
+// late one of an earlier session and joins that. What the
 // earlier sessions merged stays in the fleet map at its last graph poses.
 
 #include <cstddef>
@@ -75,6 +77,7 @@ class FleetMap {
   };
   std::vector<SessionKey> unaligned_sessions() const;
   std::vector<Keyframe> session_keyframes(const SessionKey& key) const;
+  std::size_t session_keyframes_count(const SessionKey& key) const;
   // Where a later session is expected to start: the fleet pose (T_fleet_sensor) of the robot's
   // latest keyframe in an earlier session whose frame is known. A restarted pipeline's map frame
   // is the sensor pose of its first keyframe, so this is a prior for its T_fleet_sessionmap.
@@ -107,7 +110,10 @@ class FleetMap {
     std::optional<Eigen::Isometry3d> T_fleet_sessionmap;  // session 0: the frame table's
     std::uint64_t id_offset = 0;   // added to the robot's keyframe ids
     std::uint64_t max_keyframe_id = 0;
+    std::int64_t first_stamp_ns = 0;  // the robot's stamp of its first keyframe
   };
+  // Fleet ids kept free after a session's highest when the next one opens (late keyframes).
+  static constexpr std::uint64_t kSessionIdGap = 1000;
   struct RobotState {
     std::map<std::int64_t, Held> by_robot_stamp;
     // The graph's, by the robot's stamp; stamps grow across sessions, so one map serves them all.

@@ -13,6 +13,7 @@
 // Nothing is logged; the outcome says what happened and why.
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -67,10 +68,11 @@ struct FleetAlignOptions {
   // With a prior frame (a restarted robot, first looked for where it was last seen): the reference
   // keyframes within this distance of each keyframe's place under the prior are its candidates (m).
   double prior_search_radius_m = 15.0;
-  // Near the prior, the frame is accepted when this many pairs agree (count), no rival frame is
+  // Near the prior, the frame is accepted when pairs of this many distinct keyframes of the robot
+  // agree (count), no rival frame is
   // supported nearly as well (max_ambiguity_ratio, on matches) and the frame is within these
   // offsets of the prior. A restarted robot stops where its pipeline died, so its new session
-  // starts within about a keyframe spacing of its last pose (the rejoin test: 0.2-1.6 m). On
+  // starts within about a keyframe spacing of its last pose (the rejoin test: 0.08-1.44 m). On
   // coop_like (session_aligner_test) priors -1.5..+2 m off along the route aligned to 0.06 m;
   // at -2 and -3 m a frame slid by a bay was the strongest and was refused only as ambiguous, so
   // the registration's basin, not this bound, is what limits how wrong a prior may be.
@@ -104,6 +106,7 @@ enum class AlignmentStatus {
   kTooFewConsistent,    // the best cluster has fewer than min_consistent_matches distinct places
   kAmbiguous,           // a second frame is supported almost as well
   kFarFromPrior,        // near a prior: the frame the pairs agree on is not near it
+  kCancelled,           // the caller asked to stop
 };
 const char* to_string(AlignmentStatus status);
 
@@ -181,8 +184,11 @@ class FleetAligner {
   // for an unknown robot or a robot aligned to itself. With prior_T_a_b the candidates are the
   // reference keyframes near each keyframe's place under the prior, each registered once from the
   // prior's relative pose (no descriptor, no yaw hypotheses); the checks after are the same.
+  // `cancelled`, when given, is asked before each pair registration: true ends the call with
+  // status kCancelled.
   AlignmentOutcome align(const std::string& reference_id, const std::string& robot_id,
-                         const std::optional<Eigen::Isometry3d>& prior_T_a_b = std::nullopt) const;
+                         const std::optional<Eigen::Isometry3d>& prior_T_a_b = std::nullopt,
+                         const std::function<bool()>& cancelled = {}) const;
 
  private:
   struct StoredKeyframe {

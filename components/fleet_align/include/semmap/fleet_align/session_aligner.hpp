@@ -6,6 +6,7 @@
 // NDT histogram is computed once.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <unordered_map>
 #include <vector>
@@ -27,7 +28,8 @@ class SessionAligner {
   // the restart, as a robot stops when its pipeline dies); looked for there first, then anywhere
   // by descriptor, and the reason names both tries when neither aligns.
   AlignmentOutcome align(const std::vector<Keyframe>& fleet_keyframes, const std::vector<Keyframe>& session_keyframes,
-                         const std::optional<Eigen::Isometry3d>& prior_T_fleet_session = std::nullopt);
+                         const std::optional<Eigen::Isometry3d>& prior_T_fleet_session = std::nullopt,
+                         const std::function<bool()>& cancelled = {});
 
   // Descriptors kept (one per fleet keyframe id seen).
   std::size_t cached_descriptors() const { return descriptors_.size(); }
@@ -36,7 +38,11 @@ class SessionAligner {
   const places::NdtHistogram& descriptor(const Keyframe& keyframe);
 
   FleetAlignOptions options_;
-  std::unordered_map<std::uint64_t, places::NdtHistogram> descriptors_;
+  struct Cached {
+    std::size_t points = 0;  // of the cloud it was computed from
+    places::NdtHistogram descriptor;
+  };
+  std::unordered_map<std::uint64_t, Cached> descriptors_;
 };
 
 }  // namespace semmap::fleet_align
