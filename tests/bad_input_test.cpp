@@ -48,6 +48,28 @@ TEST(BadInput, UnknownKeyIsNamedWithItsPath) {
   fs::remove_all(dir);
 }
 
+// A period of 1e300 s is a finite number but overflows the steady clock's duration when added
+// to now: every component's period is capped at a day and the key is named.
+TEST(BadInput, HugePeriodsAreRefusedAtConfigureNamingTheKey) {
+  const std::string dir = make_temp_dir("bad_period");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"occupancy", "publish_period_s"}, {"declutter", "period_s"}, {"shelves", "period_s"},
+      {"flow", "period_s"},              {"storage", "period_s"},   {"pose_graph", "map_period_s"},
+      {"fleet_map", "map_period_s"}};
+  for (const auto& [type, key] : cases) {
+    const std::string robot = type == "fleet_map" ? "fleet" : "r1";
+    const std::string extra = type == "fleet_map" ? ", robots: [{id: r1}]"
+                              : type == "shelves" ? ", site: " + std::string(SEMMAP_SOURCE_DIR) + "/config/sites/coop.yaml"
+                                                  : "";
+    write_file(dir + "/c.yaml", "robots:\n  - id: " + robot + "\n    components:\n      - type: " + type +
+                                    "\n        params: {" + key + ": 1e300" + extra + "}\n");
+    LaunchedProcess check({launcher_path(), "--check", dir + "/c.yaml"}, unique_domain_id(), dir + "/check.log");
+    EXPECT_EQ(check.wait(30s), 2) << type << ": " << check.log();
+    EXPECT_NE(check.log().find("params." + key + ": must be"), std::string::npos) << type << ": " << check.log();
+  }
+  fs::remove_all(dir);
+}
+
 TEST(BadInput, OutOfRangeValueNamesKeyAndRule) {
   const std::string dir = make_temp_dir("range");
   write_file(dir + "/c.yaml", "robots:\n  - id: r1\n    components:\n      - type: player\n        params:\n          rate_hz: -2\n");

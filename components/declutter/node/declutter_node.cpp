@@ -46,7 +46,8 @@ class DeclutterNode : public runtime::Component {
     options_.filter_level = params.optional("filter_level", options_.filter_level);
     params.check(options_.Validate());
     period_s_ = params.optional("period_s", period_s_);
-    params.check(require_non_negative("period_s", period_s_));
+    // A day at most: a larger period overflows the steady clock's duration (1e300 s did).
+    params.check(require_in_range("period_s", period_s_, 0.0, 86400.0));
     if (params.has("out_dir")) out_dir_ = params.resolve_path(params.required<std::string>("out_dir"));
   }
 

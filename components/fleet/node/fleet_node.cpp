@@ -57,7 +57,8 @@ class FleetMapNode : public runtime::Component {
     options_ = read_fleet_map_options(params);
     for (const FleetRobotOptions& robot : options_.robots) listed_.insert(robot.robot_id);
     map_period_s_ = params.optional("map_period_s", map_period_s_);
-    params.check(require_non_negative("map_period_s", map_period_s_));
+    // A day at most: a larger period overflows the steady clock's duration (1e300 s did).
+    params.check(require_in_range("map_period_s", map_period_s_, 0.0, 86400.0));
     people_options_.silence_s = params.optional("people_silence_s", people_options_.silence_s);
     people_options_.merge_radius_m = params.optional("people_merge_m", people_options_.merge_radius_m);
     if (auto e = people_options_.Validate()) {

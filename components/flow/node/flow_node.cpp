@@ -39,7 +39,8 @@ class FlowNode : public runtime::Component {
     tracker_options_.velocity_window_s = params.optional("velocity_window_s", tracker_options_.velocity_window_s);
     params.check(tracker_options_.Validate());
     period_s_ = params.optional("period_s", period_s_);
-    params.check(require_non_negative("period_s", period_s_));
+    // A day at most: a larger period overflows the steady clock's duration (1e300 s did).
+    params.check(require_in_range("period_s", period_s_, 0.0, 86400.0));
     max_observations_ = params.optional("max_observations", max_observations_);
     params.check(require_positive("max_observations", max_observations_));
     if (params.has("out_dir")) out_dir_ = params.resolve_path(params.required<std::string>("out_dir"));

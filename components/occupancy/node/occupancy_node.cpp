@@ -34,7 +34,8 @@ class OccupancyNode : public runtime::Component {
   void configure(const config::Node& params) override {
     read_occupancy_options(params, options_);
     publish_period_s_ = params.optional("publish_period_s", publish_period_s_);
-    params.check(require_non_negative("publish_period_s", publish_period_s_));
+    // A day at most: a larger period overflows the steady clock's duration (1e300 s did).
+    params.check(require_in_range("publish_period_s", publish_period_s_, 0.0, 86400.0));
     if (params.has("out_dir")) out_dir_ = params.resolve_path(params.required<std::string>("out_dir"));
   }
 

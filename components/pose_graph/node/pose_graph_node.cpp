@@ -36,7 +36,8 @@ class PoseGraphNode : public runtime::Component {
     map_voxel_m_ = params.optional("map_voxel_m", map_voxel_m_);
     params.check(require_non_negative("map_voxel_m", map_voxel_m_));
     map_period_s_ = params.optional("map_period_s", map_period_s_);
-    params.check(require_non_negative("map_period_s", map_period_s_));
+    // A day at most: a larger period overflows the steady clock's duration (1e300 s did).
+    params.check(require_in_range("map_period_s", map_period_s_, 0.0, 86400.0));
     if (params.has("out_dir")) out_dir_ = params.resolve_path(params.required<std::string>("out_dir"));
   }
 

@@ -55,6 +55,14 @@ StorageResult from_msg(const msg::StorageRegions& in) {
                                 std::to_string(in.mask().size()) + " cells for a " + std::to_string(in.width()) +
                                 " x " + std::to_string(in.height()) + " map");
   }
+  if (!std::isfinite(in.resolution_m()) || in.resolution_m() <= 0.0) {
+    throw std::invalid_argument("storage regions of " + in.robot_id() + ": resolution " +
+                                std::to_string(in.resolution_m()) + " m (must be finite and > 0)");
+  }
+  const Eigen::Isometry3d origin = runtime::from_msg(in.origin());
+  if (!origin.matrix().allFinite()) {
+    throw std::invalid_argument("storage regions of " + in.robot_id() + ": the map origin is not finite");
+  }
   StorageResult r;
   r.used_flow = in.used_flow();
   r.busy_intensity_threshold = in.busy_intensity_threshold();
@@ -73,7 +81,6 @@ StorageResult from_msg(const msg::StorageRegions& in) {
   r.grid.resolution_m = in.resolution_m();
   r.grid.width = static_cast<int>(in.width());
   r.grid.height = static_cast<int>(in.height());
-  const Eigen::Isometry3d origin = runtime::from_msg(in.origin());
   r.grid.origin_x_m = origin.translation().x();
   r.grid.origin_y_m = origin.translation().y();
   r.grid.origin_yaw_rad = std::atan2(origin.linear()(1, 0), origin.linear()(0, 0));

@@ -37,7 +37,8 @@ class StorageNode : public runtime::Component {
   void configure(const config::Node& params) override {
     read_storage_options(params, options_);
     period_s_ = params.optional("period_s", period_s_);
-    params.check(require_non_negative("period_s", period_s_));
+    // A day at most: a larger period overflows the steady clock's duration (1e300 s did).
+    params.check(require_in_range("period_s", period_s_, 0.0, 86400.0));
     use_pick_slots_ = params.optional("use_pick_slots", use_pick_slots_);
     if (params.has("out_dir")) out_dir_ = params.resolve_path(params.required<std::string>("out_dir"));
   }
