@@ -18,13 +18,6 @@ double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-Covariance6 floored(Covariance6 c, double sigma_t, double sigma_r) {
-  if (!c.allFinite()) c = Covariance6::Zero();
-  c.diagonal().head<3>().array() += sigma_t * sigma_t;
-  c.diagonal().tail<3>().array() += sigma_r * sigma_r;
-  return 0.5 * (c + c.transpose());
-}
-
 std::vector<NdtGrid> grids_of(const PointCloud& cloud, const RegistrationOptions& options) {
   std::vector<NdtGrid> grids;
   for (double r : options.resolutions_m) grids.emplace_back(cloud, grid_options_for(options, r));
@@ -323,7 +316,8 @@ AlignmentOutcome FleetAligner::align(const std::string& reference_id, const std:
     PairRegistration& pair = report.pairs[frame_pair[m]];
     pair.consistent = true;
     edges.push_back({pair.keyframe_a, pair.keyframe_b, pair.T_a_b,
-                     floored(pair.covariance, options_.sigma_min_translation_m, options_.sigma_min_rotation_rad)});
+                     pose_graph::floored_covariance(pair.covariance, options_.sigma_min_translation_m,
+                                                    options_.sigma_min_rotation_rad)});
   }
   const JointResult joint = optimize_joint(graph_of(a), graph_of(b), edges, best.T_a_b, options_.optimizer);
   report.optimize_ms = joint.time_ms;

@@ -20,13 +20,6 @@ double elapsed_ms(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-Covariance6 floored(Covariance6 c, double sigma_t, double sigma_r) {
-  if (!c.allFinite()) c = Covariance6::Zero();
-  c.diagonal().head<3>().array() += sigma_t * sigma_t;
-  c.diagonal().tail<3>().array() += sigma_r * sigma_r;
-  return 0.5 * (c + c.transpose());
-}
-
 // Planar graphs keep poses exactly in the plane (write_g2o and the SE(2) optimiser require it).
 Eigen::Isometry3d flattened(const Eigen::Isometry3d& T) {
   const Eigen::Matrix3d R = T.linear();
@@ -38,6 +31,13 @@ Eigen::Isometry3d flattened(const Eigen::Isometry3d& T) {
 }
 
 }  // namespace
+
+Covariance6 floored_covariance(Covariance6 covariance, double sigma_translation_m, double sigma_rotation_rad) {
+  if (!covariance.allFinite()) covariance = Covariance6::Zero();
+  covariance.diagonal().head<3>().array() += sigma_translation_m * sigma_translation_m;
+  covariance.diagonal().tail<3>().array() += sigma_rotation_rad * sigma_rotation_rad;
+  return 0.5 * (covariance + covariance.transpose());
+}
 
 double overlap_fraction(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& T_target_source,
                         double voxel_m) {
@@ -128,7 +128,7 @@ KeyframeGraphUpdate KeyframeGraph::add(Keyframe keyframe) {
   odometry_edge.from = nodes_.size() - 1;
   odometry_edge.to = nodes_.size();
   odometry_edge.T_from_to = previous.keyframe.T_odom_sensor.inverse() * keyframe.T_odom_sensor;
-  odometry_edge.covariance = floored(keyframe.covariance_from_previous, 1e-4, 1e-5);
+  odometry_edge.covariance = floored_covariance(keyframe.covariance_from_previous, 1e-4, 1e-5);
   node.T_map_sensor = previous.T_map_sensor * odometry_edge.T_from_to;
   if (options_.planar) node.T_map_sensor = flattened(node.T_map_sensor);
   node.keyframe = std::move(keyframe);
@@ -190,7 +190,7 @@ std::optional<LoopClosureAttempt> KeyframeGraph::try_loop_closure(std::size_t ol
       edge.from = old_index;
       edge.to = new_index;
       edge.T_from_to = options_.planar ? flattened(result.T_target_source) : result.T_target_source;
-      edge.covariance = floored(result.covariance, lc.sigma_min_translation_m, lc.sigma_min_rotation_rad);
+      edge.covariance = floored_covariance(result.covariance, lc.sigma_min_translation_m, lc.sigma_min_rotation_rad);
       edge.loop_closure = true;
       edges_.push_back(edge);
     }

@@ -134,6 +134,11 @@ class KeyframeGraph {
 double overlap_fraction(const PointCloud& source, const PointCloud& target, const Eigen::Isometry3d& T_target_source,
                         double voxel_m);
 
+// A registration's covariance with floors added: sigma_translation_m^2 on the translation
+// diagonal, sigma_rotation_rad^2 on the rotation's, symmetrised; a non-finite one counts as zero.
+// D2D's Hessian covariance is over-confident (loop closures, inter-robot edges).
+Covariance6 floored_covariance(Covariance6 covariance, double sigma_translation_m, double sigma_rotation_rad);
+
 // Covariance (tangent, right perturbation) to the information matrix of a g2o edge of this kind:
 // SE2 over (x, y, theta); SE3 over (x, y, z, qx, qy, qz), where the quaternion's vector part is half
 // the rotation vector, so its block is 4x (2x across) the rotation-vector information.
