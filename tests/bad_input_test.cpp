@@ -127,7 +127,7 @@ TEST(BadInput, ShelvesParamsAreNamedWithFileLineAndKey) {
   write_file(dir + "/sites/bad.yaml", "name: good\npallet: {along_m: 0.8, depth_m: 1.2}\n");
   run = run_launcher({"--check", dir + "/period.yaml"}, dir);
   EXPECT_EQ(run.exit_code, 2);
-  EXPECT_EQ(run.output, "semmap-launch: " + dir + "/period.yaml:5: robots[0].components[0].params.period_s: must be >= 0 (got -1)\n");
+  EXPECT_EQ(run.output, "semmap-launch: " + dir + "/period.yaml:5: robots[0].components[0].params.period_s: must be in [0, 86400] (got -1)\n");
   fs::remove_all(dir);
 }
 

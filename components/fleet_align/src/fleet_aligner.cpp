@@ -50,6 +50,7 @@ std::optional<OptionError> FleetAlignOptions::Validate() const {
   if (auto e = require_in_range("min_overlap", min_overlap, 0.0, 1.0)) return e;
   if (auto e = require_positive("overlap_voxel_m", overlap_voxel_m)) return e;
   if (auto e = require_positive("prior_search_radius_m", prior_search_radius_m)) return e;
+  if (auto e = require_in_range("prior_nearest_candidates", prior_nearest_candidates, 1, 100)) return e;
   if (auto e = require_positive("prior_min_consistent_matches", prior_min_consistent_matches)) return e;
   if (auto e = require_positive("prior_max_offset_m", prior_max_offset_m)) return e;
   if (auto e = require_in_range("prior_max_offset_deg", prior_max_offset_deg, 0.0, 180.0)) return e;
@@ -165,7 +166,8 @@ AlignmentOutcome FleetAligner::align(const std::string& reference_id, const std:
                            ka, kb, std::nullopt});
       }
     }
-    const std::size_t keep = std::min(nearest.size(), static_cast<std::size_t>(options_.nearest_candidates));
+    const std::size_t keep = std::min(
+        nearest.size(), static_cast<std::size_t>(prior_T_a_b ? options_.prior_nearest_candidates : options_.nearest_candidates));
     std::partial_sort(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(keep), nearest.end(),
                       [](const Candidate& x, const Candidate& y) { return x.distance < y.distance; });
     candidates.insert(candidates.end(), nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(keep));

@@ -68,6 +68,9 @@ struct FleetAlignOptions {
   // With a prior frame (a restarted robot, first looked for where it was last seen): the reference
   // keyframes within this distance of each keyframe's place under the prior are its candidates (m).
   double prior_search_radius_m = 15.0;
+  // Near a prior, the reference keyframes per keyframe, nearest first (count): only the session's
+  // first few keyframes overlap the reference, so each is tried against more of it.
+  int prior_nearest_candidates = 6;
   // Near the prior, the frame is accepted when pairs of this many distinct keyframes of the robot
   // agree (count), no rival frame is
   // supported nearly as well (max_ambiguity_ratio, on matches) and the frame is within these
