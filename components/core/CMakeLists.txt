@@ -6,7 +6,7 @@ semmap_add_library(core
   SOURCES src/config.cpp src/pcd.cpp src/lzf.cpp src/kitti.cpp src/tum.cpp src/synthetic_scans.cpp
           src/checksum.cpp src/ply.cpp src/g2o.cpp src/carmen.cpp src/people_tracks.cpp src/map_server.cpp src/map_image.cpp
           src/geojson.cpp src/mapped_file.cpp src/cloud_filters.cpp src/map_keyframes.cpp
-          src/pick_slots.cpp
+          src/pick_slots.cpp src/resource_limits.cpp src/bounded_file.cpp src/robot_id.cpp
   PUBLIC_LIBS Eigen3::Eigen yaml-cpp
   PRIVATE_LIBS ZLIB::ZLIB opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_include_directories(semmap_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
