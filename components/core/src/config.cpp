@@ -3,11 +3,12 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
-#include <sstream>
 #include <type_traits>
+
+#include "semmap/core/bounded_file.hpp"
+#include "semmap/core/io_error.hpp"
 
 namespace semmap::config {
 
@@ -57,17 +58,53 @@ constexpr const char* expected_name() {
   }
 }
 
+// Every mapping of the document, once at load: a key given twice is an error naming both lines
+// (yaml-cpp keeps both entries, and `node[key]` would silently take the first). The walk is
+// bounded, so a document of aliases that expands exponentially cannot hang it.
+void check_duplicate_keys(const YAML::Node& yaml, const std::string& path, const std::string& source,
+                          std::size_t& budget) {
+  if (budget == 0) {
+    throw ConfigError(source + line_suffix(yaml.Mark()) + ": " + (path.empty() ? "(top level)" : path) +
+                      ": the document has more than " + std::to_string(kMaxConfigNodes) +
+                      " values (aliases expanding without end?)");
+  }
+  --budget;
+  if (yaml.IsMap()) {
+    std::map<std::string, YAML::Mark> first;
+    for (const auto& entry : yaml) {
+      const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : YAML::Dump(entry.first);
+      const auto [it, inserted] = first.emplace(key, entry.first.Mark());
+      if (!inserted) {
+        std::string message = source + line_suffix(entry.first.Mark()) + ": " + join(path, key) + ": duplicate key";
+        if (!it->second.is_null()) message += " (first at line " + std::to_string(it->second.line + 1) + ")";
+        throw ConfigError(message);
+      }
+      check_duplicate_keys(entry.second, join(path, key), source, budget);
+    }
+  } else if (yaml.IsSequence()) {
+    for (std::size_t i = 0; i < yaml.size(); ++i) {
+      check_duplicate_keys(yaml[i], path + "[" + std::to_string(i) + "]", source, budget);
+    }
+  }
+}
+
 }  // namespace
 
 Node::Node(std::shared_ptr<Document> document, YAML::Node yaml, std::string path)
     : document_(std::move(document)), yaml_(std::move(yaml)), path_(std::move(path)) {}
 
 Node Node::load_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot read the config file");
-  std::stringstream text;
-  text << in.rdbuf();
-  Node node = from_string(text.str(), path);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw ConfigError(path + ": cannot read the config file");
+  ResourceLimits limits;
+  limits.max_file_bytes = kMaxConfigBytes;
+  std::string text;
+  try {
+    text = read_bounded_file(path, limits);  // a fifo, a device or a huge file is refused, naming it
+  } catch (const ParseError& e) {
+    throw ConfigError(path + ": cannot read the config file: " + e.reason());
+  }
+  Node node = from_string(text, path);
   node.document_->from_file = true;
   return node;
 }
@@ -85,6 +122,8 @@ Node Node::from_string(const std::string& text, const std::string& source_name) 
     throw ConfigError(source_name + ": the document must be a mapping of keys to values (got " +
                       describe(yaml) + ")");
   }
+  std::size_t budget = kMaxConfigNodes;
+  check_duplicate_keys(yaml, "", source_name, budget);
   return Node(document, yaml, "");
 }
 

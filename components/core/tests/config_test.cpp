@@ -1,5 +1,11 @@
 #include "semmap/core/config.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
 #include <gtest/gtest.h>
 
 namespace semmap::config {
@@ -66,6 +72,53 @@ TEST(Config, BadDocumentsNameTheFile) {
   EXPECT_NE(error_of([] { Node::from_string("a: [1, 2", "broken.yaml"); }).find("broken.yaml:"), std::string::npos);
   EXPECT_EQ(error_of([] { Node::from_string("- 1\n- 2\n", "list.yaml"); }),
             "list.yaml: the document must be a mapping of keys to values (got a list)");
+}
+
+// yaml-cpp keeps both entries of a repeated key and node[key] takes the first: the second value
+// (or a second robots: block) would be silently ignored. Every mapping is checked at load.
+TEST(Config, DuplicateKeysAreRefusedNamingBothLines) {
+  EXPECT_EQ(error_of([] { Node::from_string("rate_hz: 1\nname: x\nrate_hz: 2\n", "d.yaml"); }),
+            "d.yaml:3: rate_hz: duplicate key (first at line 1)");
+  EXPECT_EQ(error_of([] {
+              Node::from_string("robots:\n  - id: r1\nlaunch: {}\nrobots:\n  - id: r2\n", "two_blocks.yaml");
+            }),
+            "two_blocks.yaml:4: robots: duplicate key (first at line 1)");
+  EXPECT_EQ(error_of([] {
+              Node::from_string("robots:\n  - id: r1\n    components:\n      - type: player\n"
+                                "        params: {rate_hz: 5, rate_hz: 6}\n",
+                                "nested.yaml");
+            }),
+            "nested.yaml:5: robots[0].components[0].params.rate_hz: duplicate key (first at line 5)");
+  EXPECT_NO_THROW(Node::from_string("a: {x: 1}\nb: {x: 1}\n", "same_key_other_maps.yaml"));
+}
+
+TEST(Config, AliasesExpandingWithoutEndAreRefused) {
+  // Each level doubles the values a walk visits: 2^30 of them from a few hundred bytes.
+  std::string text = "a0: [x, x]\n";
+  for (int i = 1; i <= 30; ++i) {
+    text += "a" + std::to_string(i) + ": &l" + std::to_string(i) + " [";
+    const std::string prev = i == 1 ? "[x, x]" : "*l" + std::to_string(i - 1);
+    text += prev + ", " + prev + "]\n";
+  }
+  EXPECT_NE(error_of([&] { Node::from_string(text, "laughs.yaml"); }).find("aliases expanding without end"),
+            std::string::npos);
+}
+
+TEST(Config, NonRegularAndOversizedFilesAreRefusedNamingTheFile) {
+  EXPECT_EQ(error_of([] { Node::load_file("/dev/zero"); }),
+            "/dev/zero: cannot read the config file: not a regular file (a fifo, device or folder is refused)");
+  const std::string dir = ::testing::TempDir() + "/config_test_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  const std::string fifo = dir + "/fifo.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(error_of([&] { Node::load_file(fifo); }),
+            fifo + ": cannot read the config file: not a regular file (a fifo, device or folder is refused)");
+  const std::string big = dir + "/big.yaml";
+  { std::ofstream(big) << "a: 1\n"; }
+  std::filesystem::resize_file(big, kMaxConfigBytes + 1);  // sparse: no real disk used
+  EXPECT_NE(error_of([&] { Node::load_file(big); }).find(big + ": cannot read the config file: the file has"),
+            std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Config, SkippedSubtreesAreNotChecked) {

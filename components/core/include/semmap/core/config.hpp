@@ -18,6 +18,11 @@
 
 namespace semmap::config {
 
+// The largest config file read (bytes), and the most values one document may hold (aliases
+// counted every time they are used).
+inline constexpr std::uint64_t kMaxConfigBytes = 16ull << 20;
+inline constexpr std::size_t kMaxConfigNodes = 1'000'000;
+
 class ConfigError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -26,8 +31,9 @@ class ConfigError : public std::runtime_error {
 // One mapping (or the root) of a configuration document, with its key path.
 class Node {
  public:
-  // Reads a YAML file. Throws ConfigError naming the file when it is missing, unreadable or not
-  // YAML, or when its root is not a mapping.
+  // Reads a YAML file. Throws ConfigError naming the file when it is missing, unreadable, not a
+  // regular file (a fifo or device), larger than kMaxConfigBytes or not YAML, when its root is not
+  // a mapping, or when a mapping anywhere in it has a key twice (naming both lines).
   static Node load_file(const std::string& path);
   // Parses YAML text; source_name stands in for the file name in messages.
   static Node from_string(const std::string& text, const std::string& source_name);
