@@ -53,6 +53,7 @@ robots:
         type: recorder
         params:
           out_dir: ../output/fleet_server
+          replace_previous: true   # a rerun replaces this recorder's earlier recording
           all_robots: true
           topics:
             - {topic: semmap/ground_truth}

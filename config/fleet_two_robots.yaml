@@ -108,6 +108,7 @@ robots:
         type: recorder
         params:
           out_dir: ../output/fleet
+          replace_previous: true   # a rerun replaces this recorder's earlier recording
           all_robots: true
           topics:
             - {topic: semmap/ground_truth}

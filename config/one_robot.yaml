@@ -78,6 +78,7 @@ robots:
         type: recorder
         params:
           out_dir: ../output/one_robot
+          replace_previous: true   # a rerun replaces this recorder's earlier recording
           topics:
             - {topic: semmap/scans, qos: lossless}
             - {topic: semmap/wheel_odometry}

@@ -4,7 +4,7 @@
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 set(SEMMAP_IDL_FILES Common PointCloud Keyframe Trajectory Status Odometry People OccupancyGrid PickSlots DeclutteredGrid FlowMap
-    StorageRegions PlaceCategories)
+    StorageRegions PlaceCategories RobotClaim)
 set(idl_out ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(idl_inc ${idl_out}/semmap/msg)
 

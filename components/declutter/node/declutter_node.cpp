@@ -56,7 +56,7 @@ class DeclutterNode : public runtime::Component {
     writer_ = std::make_unique<runtime::Writer<msg::DeclutteredGridPubSubType>>(context.participant,
                                                                               runtime::topics::kDecluttered);
     reader_ = std::make_unique<runtime::Reader<msg::OccupancyGridPubSubType>>(
-        context.participant, runtime::topics::kOccupancy,
+        context, runtime::topics::kOccupancy,
         [this](const msg::OccupancyGrid& m) {
           InputGrid input{runtime::from_msg(m), m.header().stamp_ns(), m.version()};
           {
@@ -93,7 +93,14 @@ class DeclutterNode : public runtime::Component {
     try {
       auto next_run = std::chrono::steady_clock::now();
       while (std::optional<InputGrid> input = next_grid(next_run)) {
-        process(*input);
+        try {
+          process(*input);
+        } catch (const std::exception& e) {
+          // One grid ROSE cannot take (a peer's, too large once padded) is skipped, not fatal:
+          // the next grid is decluttered as usual.
+          context_->drops->record(runtime::topics::kOccupancy.name, "a grid ROSE could not process",
+                                  "grid v" + std::to_string(input->version) + " not decluttered: " + e.what());
+        }
         next_run = std::chrono::steady_clock::now() +
                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(period_s_));
       }

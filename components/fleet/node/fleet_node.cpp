@@ -90,7 +90,7 @@ class FleetMapNode : public runtime::Component {
     }
     const auto on_error = [this](const std::string& why) { report_failure(why); };
     keyframe_reader_ = std::make_unique<runtime::Reader<msg::KeyframePubSubType>>(
-        context.participant, runtime::topics::kKeyframes,
+        context, runtime::topics::kKeyframes,
         [this](const msg::Keyframe& m) {
           if (!wanted(m.robot_id())) return;
           events_.push(KeyframeIn{m.robot_id(), runtime::from_msg(m)});
@@ -98,7 +98,7 @@ class FleetMapNode : public runtime::Component {
         },
         std::nullopt, on_error);
     poses_reader_ = std::make_unique<runtime::Reader<msg::TrajectoryPubSubType>>(
-        context.participant, runtime::topics::kPoses,
+        context, runtime::topics::kPoses,
         [this](const msg::Trajectory& m) {
           if (!wanted(m.robot_id())) return;
           events_.push(PosesIn{m.robot_id(), runtime::from_msg(m)});
@@ -106,7 +106,7 @@ class FleetMapNode : public runtime::Component {
         },
         std::nullopt, on_error);
     people_reader_ = std::make_unique<runtime::Reader<msg::PeopleDetectionsPubSubType>>(
-        context.participant, runtime::topics::kPeople,
+        context, runtime::topics::kPeople,
         [this](const msg::PeopleDetections& m) {
           if (!wanted(m.robot_id())) return;
           events_.push(PeopleIn{m.robot_id(), m});

@@ -51,7 +51,7 @@ class FlowNode : public runtime::Component {
     context_ = &context;
     flow_writer_ = std::make_unique<runtime::Writer<msg::FlowMapPubSubType>>(context.participant, runtime::topics::kFlow);
     people_reader_ = std::make_unique<runtime::Reader<msg::PeopleDetectionsPubSubType>>(
-        context.participant, runtime::topics::kPeople,
+        context, runtime::topics::kPeople,
         [this](const msg::PeopleDetections& m) {
           std::vector<Eigen::Vector2d> detections;
           for (const auto& d : m.detections()) detections.emplace_back(d.x(), d.y());

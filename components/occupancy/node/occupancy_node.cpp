@@ -46,14 +46,14 @@ class OccupancyNode : public runtime::Component {
                                                                                    runtime::topics::kOccupancy);
     const auto on_error = [this](const std::string& why) { report_failure(why); };
     keyframe_reader_ = std::make_unique<runtime::Reader<msg::KeyframePubSubType>>(
-        context.participant, runtime::topics::kKeyframes,
+        context, runtime::topics::kKeyframes,
         [this](const msg::Keyframe& m) {
           events_.push(runtime::from_msg(m));
           counters_.samples_in++;
         },
         context.robot_id, on_error);
     poses_reader_ = std::make_unique<runtime::Reader<msg::TrajectoryPubSubType>>(
-        context.participant, runtime::topics::kPoses,
+        context, runtime::topics::kPoses,
         [this](const msg::Trajectory& m) {
           events_.push(runtime::from_msg(m));
           counters_.samples_in++;

@@ -49,7 +49,7 @@ class OdometryNode : public runtime::Component {
     const auto on_error = [this](const std::string& why) { report_failure(why); };
     if (use_wheel_odometry_) {
       wheel_reader_ = std::make_unique<runtime::Reader<msg::OdometryPubSubType>>(
-          context.participant, runtime::topics::kWheelOdometry,
+          context, runtime::topics::kWheelOdometry,
           [this](const msg::Odometry& m) {
             {
               std::lock_guard<std::mutex> lock(wheel_mutex_);
@@ -61,7 +61,7 @@ class OdometryNode : public runtime::Component {
           context.robot_id, on_error);
     }
     scan_reader_ = std::make_unique<runtime::Reader<msg::PointCloudPubSubType>>(
-        context.participant, runtime::topics::kScans,
+        context, runtime::topics::kScans,
         [this](const msg::PointCloud& m) {
           scans_->push(runtime::from_msg(m));
           counters_.samples_in++;

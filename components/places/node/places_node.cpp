@@ -67,7 +67,7 @@ class PlacesNode : public runtime::Component {
     auto failed = [this](const std::string& why) { report_failure(why); };
     writer_ = std::make_unique<runtime::Writer<msg::PlaceCategoriesPubSubType>>(context.participant, runtime::topics::kPlaces);
     scans_reader_ = std::make_unique<runtime::Reader<msg::PointCloudPubSubType>>(
-        context.participant, runtime::topics::kScans,
+        context, runtime::topics::kScans,
         [this](const msg::PointCloud& m) {
           counters_.samples_in++;
           if (failed_) return;  // the worker has ended: keep nothing it would never categorise

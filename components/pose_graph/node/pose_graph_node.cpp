@@ -47,7 +47,7 @@ class PoseGraphNode : public runtime::Component {
     poses_writer_ = std::make_unique<runtime::Writer<msg::TrajectoryPubSubType>>(context.participant, runtime::topics::kPoses);
     map_writer_ = std::make_unique<runtime::Writer<msg::PointCloudPubSubType>>(context.participant, runtime::topics::kMapCloud);
     keyframe_reader_ = std::make_unique<runtime::Reader<msg::KeyframePubSubType>>(
-        context.participant, runtime::topics::kKeyframes,
+        context, runtime::topics::kKeyframes,
         [this](const msg::Keyframe& m) {
           keyframes_.push(runtime::from_msg(m));
           counters_.samples_in++;

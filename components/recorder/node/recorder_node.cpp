@@ -18,6 +18,7 @@
 #include <semmap/msg/StorageRegionsPubSubTypes.h>
 #include <semmap/msg/TrajectoryPubSubTypes.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -34,6 +35,7 @@
 #include "semmap/core/tum.hpp"
 #include "semmap/recorder/cloud_log.hpp"
 #include "semmap/recorder/recorder_options.hpp"
+#include "semmap/recorder/recording_folder.hpp"
 #include "semmap/recorder/text_log.hpp"
 #include "semmap/runtime/convert.hpp"
 #include "semmap/runtime/reader.hpp"
@@ -111,9 +113,19 @@ class RecorderNode : public runtime::Component {
                     "unknown topic '" + options_.topics[i].topic + "' (known:" + known + ")");
       }
     }
+    try {
+      const char* run_id = std::getenv("SEMMAP_RUN_ID");
+      RecordingFolder(options_.out_dir, options_.replace_previous, run_id ? run_id : "").check();  // reads only
+    } catch (const RecordingFolderError& e) {
+      params.fail("out_dir", e.what());
+    }
   }
 
   void start(runtime::ComponentContext& context) override {
+    context_ = &context;
+    const char* run_id = std::getenv("SEMMAP_RUN_ID");  // set by semmap-launch for its children
+    folder_ = std::make_unique<RecordingFolder>(options_.out_dir, options_.replace_previous, run_id ? run_id : "");
+    folder_->claim();
     const std::optional<std::string> filter =
         options_.all_robots ? std::nullopt : std::optional<std::string>(context.robot_id);
     auto on_error = [this](const std::string& why) { report_failure(why); };
@@ -124,8 +136,9 @@ class RecorderNode : public runtime::Component {
       switch (known.kind) {
         case runtime::MessageKind::kPointCloud:
           cloud_readers_.push_back(std::make_unique<runtime::Reader<msg::PointCloudPubSubType>>(
-              context.participant, known.spec,
+              context, known.spec,
               [this, name, write = recorded.write_clouds](const msg::PointCloud& m) {
+                if (!robot_folder_ok(m.robot_id())) return;
                 cloud_log(m.robot_id(), name, write).add(runtime::from_msg(m));
                 counters_.samples_in++;
               },
@@ -133,8 +146,9 @@ class RecorderNode : public runtime::Component {
           break;
         case runtime::MessageKind::kTrajectory:
           trajectory_readers_.push_back(std::make_unique<runtime::Reader<msg::TrajectoryPubSubType>>(
-              context.participant, known.spec,
+              context, known.spec,
               [this, name](const msg::Trajectory& m) {
+                if (!robot_folder_ok(m.robot_id())) return;
                 // Map-like: each sample replaces the whole trajectory.
                 write_tum(robot_dir(m.robot_id()) + "/" + name + ".tum", runtime::from_msg(m));
                 counters_.samples_in++;
@@ -143,8 +157,9 @@ class RecorderNode : public runtime::Component {
           break;
         case runtime::MessageKind::kKeyframe:
           keyframe_readers_.push_back(std::make_unique<runtime::Reader<msg::KeyframePubSubType>>(
-              context.participant, known.spec,
+              context, known.spec,
               [this, name, write = recorded.write_clouds](const msg::Keyframe& m) {
+                if (!robot_folder_ok(m.robot_id())) return;
                 std::lock_guard<std::mutex> lock(mutex_);
                 Trajectory& poses = keyframe_poses_[m.robot_id()];
                 poses.push_back({m.header().stamp_ns(), runtime::from_msg(m.pose())});
@@ -156,8 +171,9 @@ class RecorderNode : public runtime::Component {
           break;
         case runtime::MessageKind::kOdometry:
           odometry_readers_.push_back(std::make_unique<runtime::Reader<msg::OdometryPubSubType>>(
-              context.participant, known.spec,
+              context, known.spec,
               [this, name](const msg::Odometry& m) {
+                if (!robot_folder_ok(m.robot_id())) return;
                 text_log(m.robot_id(), name + ".tum", "# timestamp tx ty tz qx qy qz qw (frame " + m.header().frame_id() + ")")
                     .append(tum_line({m.header().stamp_ns(), runtime::from_msg(m.pose())}));
                 counters_.samples_in++;
@@ -166,8 +182,9 @@ class RecorderNode : public runtime::Component {
           break;
         case runtime::MessageKind::kPeople:
           people_readers_.push_back(std::make_unique<runtime::Reader<msg::PeopleDetectionsPubSubType>>(
-              context.participant, known.spec,
+              context, known.spec,
               [this, name](const msg::PeopleDetections& m) {
+                if (!robot_folder_ok(m.robot_id())) return;
                 TextLog& log = text_log(m.robot_id(), name + ".csv", "stamp_ns,x,y,confidence");
                 for (const msg::PersonDetection& d : m.detections()) {
                   log.append(std::to_string(m.header().stamp_ns()) + "," + std::to_string(d.x()) + "," +
@@ -179,8 +196,9 @@ class RecorderNode : public runtime::Component {
           break;
         case runtime::MessageKind::kOccupancyGrid:
           grid_readers_.push_back(std::make_unique<runtime::Reader<msg::OccupancyGridPubSubType>>(
-              context.participant, known.spec,
+              context, known.spec,
               [this, name](const msg::OccupancyGrid& m) {
+                if (!robot_folder_ok(m.robot_id())) return;
                 const OccupancyGrid grid = runtime::from_msg(m);
                 std::size_t occupied = 0, free = 0;
                 for (auto c : grid.cells) {
@@ -201,8 +219,9 @@ class RecorderNode : public runtime::Component {
           break;
         case runtime::MessageKind::kPickSlots:
           slots_readers_.push_back(std::make_unique<runtime::Reader<msg::PickSlotsPubSubType>>(
-              context.participant, known.spec,
+              context, known.spec,
               [this, name](const msg::PickSlots& m) {
+                if (!robot_folder_ok(m.robot_id())) return;
                 const std::vector<PickSlot> slots = runtime::from_msg(m);
                 {
                   std::lock_guard<std::mutex> lock(mutex_);
@@ -218,8 +237,9 @@ class RecorderNode : public runtime::Component {
           break;
         case runtime::MessageKind::kDeclutteredGrid:
           decluttered_readers_.push_back(std::make_unique<runtime::Reader<msg::DeclutteredGridPubSubType>>(
-              context.participant, known.spec,
+              context, known.spec,
               [this, name](const msg::DeclutteredGrid& m) {
+                if (!robot_folder_ok(m.robot_id())) return;
                 const OccupancyGrid grid = declutter::from_msg(m).decluttered;
                 {
                   std::lock_guard<std::mutex> lock(mutex_);
@@ -237,8 +257,9 @@ class RecorderNode : public runtime::Component {
           break;
         case runtime::MessageKind::kFlowMap:
           flow_readers_.push_back(std::make_unique<runtime::Reader<msg::FlowMapPubSubType>>(
-              context.participant, known.spec,
+              context, known.spec,
               [this, name](const msg::FlowMap& m) {
+                if (!robot_folder_ok(m.robot_id())) return;
                 const flow::CliffMap map = flow::from_msg(m);
                 {
                   std::lock_guard<std::mutex> lock(mutex_);
@@ -255,8 +276,9 @@ class RecorderNode : public runtime::Component {
           break;
         case runtime::MessageKind::kStorageRegions:
           storage_readers_.push_back(std::make_unique<runtime::Reader<msg::StorageRegionsPubSubType>>(
-              context.participant, known.spec,
+              context, known.spec,
               [this, name](const msg::StorageRegions& m) {
+                if (!robot_folder_ok(m.robot_id())) return;
                 {
                   std::lock_guard<std::mutex> lock(mutex_);
                   write_text_file(robot_dir(m.robot_id()) + "/" + name + ".json", storage_regions_json(m));  // the latest
@@ -271,8 +293,9 @@ class RecorderNode : public runtime::Component {
           break;
         case runtime::MessageKind::kPlaceCategories:
           places_readers_.push_back(std::make_unique<runtime::Reader<msg::PlaceCategoriesPubSubType>>(
-              context.participant, known.spec,
+              context, known.spec,
               [this, name](const msg::PlaceCategories& m) {
+                if (!robot_folder_ok(m.robot_id())) return;
                 {
                   std::lock_guard<std::mutex> lock(mutex_);
                   write_text_file(robot_dir(m.robot_id()) + "/" + name + ".json", place_categories_json(m));  // the latest
@@ -286,12 +309,11 @@ class RecorderNode : public runtime::Component {
           break;
         case runtime::MessageKind::kStatus:
           status_readers_.push_back(std::make_unique<runtime::Reader<msg::StatusPubSubType>>(
-              context.participant, known.spec,
+              context, known.spec,
               [this](const msg::Status& m) {
                 std::lock_guard<std::mutex> lock(mutex_);
                 if (!status_csv_.is_open()) {
-                  std::filesystem::create_directories(options_.out_dir);
-                  status_csv_.open(options_.out_dir + "/status.csv");
+                  status_csv_.open(folder_->top_level_file("status.csv"));
                   status_csv_ << "stamp_ns,robot_id,component,type,state,samples_in,samples_out,message\n";
                 }
                 status_csv_ << m.header().stamp_ns() << ',' << m.robot_id() << ',' << m.component_name() << ','
@@ -330,10 +352,18 @@ class RecorderNode : public runtime::Component {
   }
 
  private:
-  std::string robot_dir(const std::string& robot_id) {
-    const std::string dir = options_.out_dir + "/" + robot_id;
-    std::filesystem::create_directories(dir);
-    return dir;
+  std::string robot_dir(const std::string& robot_id) { return folder_->robot_dir(robot_id); }
+
+  // False (logged once per robot, counted as dropped) when the robot's folder is not this
+  // recording's to write: a foreign or earlier folder of that name is never mixed into.
+  bool robot_folder_ok(const std::string& robot_id) {
+    try {
+      folder_->robot_dir(robot_id);
+      return true;
+    } catch (const RecordingFolderError& e) {
+      context_->drops->record("recorder", "robot folder " + robot_id, e.what());
+      return false;
+    }
   }
 
   CloudLog& cloud_log(const std::string& robot_id, const std::string& topic, bool write_clouds) {
@@ -357,13 +387,15 @@ class RecorderNode : public runtime::Component {
     const std::string key = robot_id + "/" + file;
     auto it = text_logs_.find(key);
     if (it == text_logs_.end()) {
-      auto log = std::make_unique<TextLog>(options_.out_dir + "/" + key, header);
+      auto log = std::make_unique<TextLog>(robot_dir(robot_id) + "/" + file, header);
       it = text_logs_.emplace(key, std::move(log)).first;
     }
     return *it->second;
   }
 
   RecorderOptions options_;
+  std::unique_ptr<RecordingFolder> folder_;
+  runtime::ComponentContext* context_ = nullptr;
   std::mutex mutex_;
   std::map<std::string, std::unique_ptr<TextLog>> text_logs_;
   std::map<std::string, std::unique_ptr<CloudLog>> cloud_logs_;

@@ -17,6 +17,7 @@ RecorderOptions read_recorder_options(const config::Node& params) {
   RecorderOptions o;
   o.out_dir = params.resolve_path(params.required<std::string>("out_dir"));
   o.all_robots = params.optional("all_robots", o.all_robots);
+  o.replace_previous = params.optional("replace_previous", o.replace_previous);
   for (const config::Node& t : params.required_children("topics")) {
     RecordedTopic topic;
     topic.topic = t.required<std::string>("topic");

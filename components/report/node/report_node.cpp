@@ -57,10 +57,10 @@ class ReportNode : public runtime::Component {
     auto failed = [this](const std::string& why) { report_failure(why); };
     using namespace runtime;
     poses_reader_ = std::make_unique<Reader<msg::TrajectoryPubSubType>>(
-        context.participant, topics::kPoses,
+        context, topics::kPoses,
         [this](const msg::Trajectory& m) { keep([&] { map_.keyframe_poses = from_msg(m); }); }, robot, failed);
     occupancy_reader_ = std::make_unique<Reader<msg::OccupancyGridPubSubType>>(
-        context.participant, topics::kOccupancy,
+        context, topics::kOccupancy,
         [this](const msg::OccupancyGrid& m) {
           OccupancyGrid grid = from_msg(m);
           keep([&] {
@@ -70,7 +70,7 @@ class ReportNode : public runtime::Component {
         },
         robot, failed);
     decluttered_reader_ = std::make_unique<Reader<msg::DeclutteredGridPubSubType>>(
-        context.participant, topics::kDecluttered,
+        context, topics::kDecluttered,
         [this](const msg::DeclutteredGrid& m) {
           OccupancyGrid grid = declutter::from_msg(m).decluttered;
           keep([&] {
@@ -80,21 +80,21 @@ class ReportNode : public runtime::Component {
         },
         robot, failed);
     slots_reader_ = std::make_unique<Reader<msg::PickSlotsPubSubType>>(
-        context.participant, topics::kPickSlots,
+        context, topics::kPickSlots,
         [this](const msg::PickSlots& m) {
           std::vector<PickSlot> slots = from_msg(m);
           keep([&] { map_.pick_slots = std::move(slots); });
         },
         robot, failed);
     flow_reader_ = std::make_unique<Reader<msg::FlowMapPubSubType>>(
-        context.participant, topics::kFlow,
+        context, topics::kFlow,
         [this](const msg::FlowMap& m) {
           flow::CliffMap flow = flow::from_msg(m);
           keep([&] { map_.flow = std::move(flow); });
         },
         robot, failed);
     storage_reader_ = std::make_unique<Reader<msg::StorageRegionsPubSubType>>(
-        context.participant, topics::kStorage,
+        context, topics::kStorage,
         [this](const msg::StorageRegions& m) {
           storage::StorageResult storage = storage::from_msg(m);
           keep([&] { map_.storage = std::move(storage); });
@@ -102,11 +102,11 @@ class ReportNode : public runtime::Component {
         robot, failed);
     if (align_to_ground_truth_) {
       truth_reader_ = std::make_unique<Reader<msg::TrajectoryPubSubType>>(
-          context.participant, topics::kGroundTruth,
+          context, topics::kGroundTruth,
           [this](const msg::Trajectory& m) { keep([&] { ground_truth_ = from_msg(m); }); }, robot, failed);
     }
     places_reader_ = std::make_unique<Reader<msg::PlaceCategoriesPubSubType>>(
-        context.participant, topics::kPlaces,
+        context, topics::kPlaces,
         [this](const msg::PlaceCategories& m) {
           PlaceSummary places{m.scans().size(), m.delta(), {m.category_sizes().begin(), m.category_sizes().end()}};
           keep([&] { map_.places = std::move(places); });

@@ -26,7 +26,9 @@ std::int64_t now_ns() {
 }  // namespace
 
 ComponentHost::ComponentHost(std::unique_ptr<Component> component, std::string type, ComponentContext context)
-    : component_(std::move(component)), type_(std::move(type)), context_(std::move(context)) {}
+    : component_(std::move(component)), type_(std::move(type)), context_(std::move(context)) {
+  if (!context_.drops) context_.drops = std::make_shared<SampleDrops>(context_.logger);
+}
 
 ComponentHost::~ComponentHost() { stop(); }
 
@@ -90,7 +92,8 @@ void ComponentHost::stop() {
         context_.logger.error(failure_message_);
       } else {
         state_ = HostState::kStopped;
-        context_.logger.info("stopped" + (component_->progress().empty() ? "" : " (" + component_->progress() + ")"));
+        const std::string note = status_note();
+        context_.logger.info("stopped" + (note.empty() ? "" : " (" + note + ")"));
       }
     } catch (const std::exception& e) {
       failure_message_ = std::string("failed to stop: ") + e.what();
@@ -104,6 +107,13 @@ void ComponentHost::stop() {
   }
 }
 
+std::string ComponentHost::status_note() const {
+  std::string note = component_->progress();
+  const std::string dropped = context_.drops->summary();
+  if (!dropped.empty()) note += (note.empty() ? "" : "; ") + dropped;
+  return note;
+}
+
 void ComponentHost::publish_status() {
   if (!status_writer_) return;
   msg::Status status;
@@ -112,7 +122,7 @@ void ComponentHost::publish_status() {
   status.component_name(context_.name);
   status.type(type_);
   status.state(to_msg_state(state_));
-  status.message(state_ == HostState::kFailed ? failure_message_ : component_->progress());
+  status.message(state_ == HostState::kFailed ? failure_message_ : status_note());
   status.samples_in(component_->counters().samples_in);
   status.samples_out(component_->counters().samples_out);
   status_writer_->write(status);

@@ -76,7 +76,7 @@ class ShelvesNode : public runtime::Component {
     slots_writer_ = std::make_unique<runtime::Writer<msg::PickSlotsPubSubType>>(context.participant,
                                                                                 runtime::topics::kPickSlots);
     map_reader_ = std::make_unique<runtime::Reader<msg::PointCloudPubSubType>>(
-        context.participant, runtime::topics::kMapCloud,
+        context, runtime::topics::kMapCloud,
         [this](const msg::PointCloud& m) {
           PointCloud map = runtime::from_msg(m);
           {

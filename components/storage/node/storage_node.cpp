@@ -49,14 +49,14 @@ class StorageNode : public runtime::Component {
     storage_writer_ =
         std::make_unique<runtime::Writer<msg::StorageRegionsPubSubType>>(context.participant, runtime::topics::kStorage);
     map_reader_ = std::make_unique<runtime::Reader<msg::DeclutteredGridPubSubType>>(
-        context.participant, runtime::topics::kDecluttered,
+        context, runtime::topics::kDecluttered,
         [this](const msg::DeclutteredGrid& m) {
           OccupancyGrid grid = declutter::from_msg(m).decluttered;
           update([&] { inputs_.map = std::move(grid); inputs_.stamp_ns = m.header().stamp_ns(); });
         },
         context.robot_id, failed);
     flow_reader_ = std::make_unique<runtime::Reader<msg::FlowMapPubSubType>>(
-        context.participant, runtime::topics::kFlow,
+        context, runtime::topics::kFlow,
         [this](const msg::FlowMap& m) {
           FlowInput flow = flow_input(flow::from_msg(m));
           update([&] { inputs_.flow = std::move(flow); });
@@ -64,7 +64,7 @@ class StorageNode : public runtime::Component {
         context.robot_id, failed);
     if (use_pick_slots_) {
       slots_reader_ = std::make_unique<runtime::Reader<msg::PickSlotsPubSubType>>(
-          context.participant, runtime::topics::kPickSlots,
+          context, runtime::topics::kPickSlots,
           [this](const msg::PickSlots& m) {
             std::vector<PickSlot> slots = runtime::from_msg(m);
             update([&] { inputs_.slots = std::move(slots); });
@@ -117,7 +117,13 @@ class StorageNode : public runtime::Component {
     try {
       auto next_run = std::chrono::steady_clock::now();
       while (std::optional<Inputs> inputs = next_inputs(next_run)) {
-        suggest(*inputs);
+        try {
+          suggest(*inputs);
+        } catch (const std::exception& e) {
+          // Inputs the finder cannot take are skipped, not fatal: the next inputs run as usual.
+          context_->drops->record(runtime::topics::kDecluttered.name, "inputs storage could not process",
+                                  std::string("no suggestion from these inputs: ") + e.what());
+        }
         next_run = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                           std::chrono::duration<double>(period_s_));
       }

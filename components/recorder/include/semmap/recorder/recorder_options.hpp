@@ -19,6 +19,7 @@ struct RecordedTopic {
 struct RecorderOptions {
   std::string out_dir;                // outputs go to out_dir/<robot_id>/...
   bool all_robots = false;            // record every robot, not only the component's own
+  bool replace_previous = false;      // an earlier recording in out_dir is replaced (else refused)
   std::vector<RecordedTopic> topics;  // at least one
 
   std::optional<OptionError> Validate() const;

@@ -14,16 +14,23 @@
 #include <string>
 
 #include "semmap/core/config.hpp"
+#include "semmap/core/resource_limits.hpp"
 #include "semmap/runtime/logger.hpp"
 #include "semmap/runtime/participant.hpp"
+#include "semmap/runtime/sample_drops.hpp"
 
 namespace semmap::runtime {
 
 struct ComponentContext {
+  ComponentContext(std::string robot_id_, std::string name_, std::shared_ptr<Participant> participant_, Logger logger_)
+      : robot_id(std::move(robot_id_)), name(std::move(name_)), participant(std::move(participant_)), logger(std::move(logger_)) {}
+
   std::string robot_id;                      // the robot this instance serves
   std::string name;                          // the component's name within the robot
   std::shared_ptr<Participant> participant;  // shared by the components of one process
   Logger logger;
+  ResourceLimits limits;                     // what one sample may claim (the config's limits:)
+  std::shared_ptr<SampleDrops> drops;        // the readers' refused samples (the host creates it)
 };
 
 // Counters a component keeps for its status heartbeat.

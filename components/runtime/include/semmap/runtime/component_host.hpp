@@ -41,6 +41,8 @@ class ComponentHost {
 
  private:
   void publish_status();
+  // The component's progress and, when its readers refused samples, how many and the last cause.
+  std::string status_note() const;
   void heartbeat_loop();
   void fail(const std::string& why);
 

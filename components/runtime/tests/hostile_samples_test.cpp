@@ -1,0 +1,114 @@
+// Real Fast DDS in one process: a foreign writer's bad samples are dropped, counted and logged once
+// per cause, and never reach the callback; good samples after them still do. Two launchers that
+// claim one robot id learn of each other, and exactly the later one is told to refuse.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <semmap/msg/OccupancyGridPubSubTypes.h>
+
+#include "semmap/runtime/convert.hpp"
+#include "semmap/runtime/reader.hpp"
+#include "semmap/runtime/robot_claims.hpp"
+#include "semmap/runtime/writer.hpp"
+
+namespace semmap::runtime {
+namespace {
+
+DdsSettings isolated_settings() {
+  DdsSettings settings;
+  settings.domain_id = 150 + static_cast<int>(getpid() % 80);
+  return settings;
+}
+
+template <class Predicate>
+bool wait_until(Predicate predicate, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!predicate()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+msg::OccupancyGrid grid_sample(const std::string& robot, std::uint64_t version) {
+  OccupancyGrid grid;
+  grid.width = 3;
+  grid.height = 2;
+  grid.cells.assign(6, 0);
+  msg::OccupancyGrid m;
+  to_msg(grid, robot, 1, m);
+  m.version(version);
+  return m;
+}
+
+TEST(HostileSamples, BadSamplesAreDroppedAndCountedAndGoodOnesStillArrive) {
+  auto participant = std::make_shared<Participant>(isolated_settings(), "hostile_samples_test");
+  const TopicSpec spec{"semmap_test/hostile_" + std::to_string(getpid()), "stream"};
+  ComponentContext context{"fleet", "declutter", participant, Logger("fleet", "declutter")};
+  context.drops = std::make_shared<SampleDrops>(context.logger);
+  std::atomic<int> received{0};
+  std::atomic<std::uint64_t> last_version{0};
+  Reader<msg::OccupancyGridPubSubType> reader(context, spec, [&](const msg::OccupancyGrid& m) {
+    ++received;
+    last_version = m.version();
+  });
+  Writer<msg::OccupancyGridPubSubType> foreign(participant, spec);
+  ASSERT_TRUE(foreign.wait_for_readers(1, std::chrono::seconds(5)));
+
+  msg::OccupancyGrid traversal = grid_sample("../../../../x", 1);
+  msg::OccupancyGrid huge = grid_sample("robot1", 2);
+  huge.width(40000);  // 40000 x 1 cells at 100 m, but only 6 cells sent
+  huge.height(1);
+  huge.resolution_m(100.0);
+  msg::OccupancyGrid zero_rotation = grid_sample("robot1", 3);
+  zero_rotation.origin().orientation().w(0.0);
+  for (const msg::OccupancyGrid* bad : {&traversal, &huge, &zero_rotation, &zero_rotation}) foreign.write(*bad);
+  foreign.write(grid_sample("robot1", 4));
+
+  ASSERT_TRUE(wait_until([&] { return received == 1; }, std::chrono::seconds(5)));
+  EXPECT_EQ(last_version, 4u);
+  ASSERT_TRUE(wait_until([&] { return context.drops->count() == 4; }, std::chrono::seconds(5)));
+  EXPECT_NE(context.drops->summary().find("dropped 4 bad sample(s), last: " + spec.name +
+                                           ": from 'robot1': origin orientation is not a unit quaternion"),
+            std::string::npos)
+      << context.drops->summary();
+}
+
+TEST(RobotClaims, TwoLaunchersClaimingOneRobotIdLearnOfEachOtherAndTheLaterRefuses) {
+  auto first_participant = std::make_shared<Participant>(isolated_settings(), "claims_first");
+  auto second_participant = std::make_shared<Participant>(isolated_settings(), "claims_second");
+  Claimant first = Claimant::self("first.yaml");
+  Claimant second = Claimant::self("second.yaml");
+  second.started_ns = first.started_ns + 1;
+  std::mutex mutex;
+  std::vector<ClaimConflict> seen_by_first, seen_by_second;
+  RobotClaims first_claims(first_participant, {"robot1", "robot2"}, first, [&](const ClaimConflict& c) {
+    std::lock_guard<std::mutex> lock(mutex);
+    seen_by_first.push_back(c);
+  });
+  RobotClaims second_claims(second_participant, {"robot2", "robot3"}, second, [&](const ClaimConflict& c) {
+    std::lock_guard<std::mutex> lock(mutex);
+    seen_by_second.push_back(c);
+  });
+  ASSERT_TRUE(wait_until([&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    return !seen_by_first.empty() && !seen_by_second.empty();
+  }, std::chrono::seconds(5)));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // nothing more may come
+  std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_EQ(seen_by_first.size(), 1u);  // robot2 only: robot1 and robot3 are not shared
+  ASSERT_EQ(seen_by_second.size(), 1u);
+  EXPECT_EQ(seen_by_first[0].robot_id, "robot2");
+  EXPECT_FALSE(seen_by_first[0].we_started_later);
+  EXPECT_EQ(seen_by_first[0].other.config, "second.yaml");
+  EXPECT_TRUE(seen_by_second[0].we_started_later);
+  EXPECT_EQ(seen_by_second[0].other.describe(), first.describe());
+}
+
+}  // namespace
+}  // namespace semmap::runtime
