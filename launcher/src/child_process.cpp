@@ -20,16 +20,43 @@ ChildProcess::~ChildProcess() {
   if (control_fd_ >= 0) ::close(control_fd_);
 }
 
-void ChildProcess::spawn() {
+namespace {
+
+constexpr const char* kSelfExe = "/proc/self/exe";
+constexpr const char* kExecFailed = "EXEC-FAILED ";
+
+}  // namespace
+
+std::string launcher_executable(std::string& note) {
+  note.clear();
   char exe[PATH_MAX];
-  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof(exe) - 1);
-  if (n <= 0) throw std::runtime_error("cannot find the launcher's own executable");
+  const ssize_t n = ::readlink(kSelfExe, exe, sizeof(exe) - 1);
+  if (n <= 0) throw std::runtime_error(std::string("cannot find the launcher's own executable (") + kSelfExe + ": " +
+                                       std::strerror(errno) + ")");
   exe[n] = '\0';
+  std::string path = exe;
+  const std::string deleted = " (deleted)";
+  if (path.size() > deleted.size() && path.compare(path.size() - deleted.size(), deleted.size(), deleted) == 0) {
+    path.resize(path.size() - deleted.size());
+    note = path + " was deleted or replaced since the launcher started; own-process components run the launcher's "
+                  "running build";
+  }
+  if (::access(kSelfExe, X_OK) != 0) {
+    throw std::runtime_error("cannot execute the launcher's binary " + path + " for own-process components (" +
+                             std::strerror(errno) + ")");
+  }
+  return path;
+}
+
+void ChildProcess::spawn() {
+  std::string note;
+  const std::string exe = launcher_executable(note);
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
   const std::string fd_text = std::to_string(kChildControlFd);
   // Everything the child needs is prepared before fork: after it, only exec-safe calls.
   std::vector<std::string> args = {exe, "--run-component", full_name_, "--control-fd", fd_text, config_path_};
+  const std::string exec_failed_prefix = std::string(kExecFailed) + exe + ": ";
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -48,7 +75,13 @@ void ChildProcess::spawn() {
     sigset_t none;
     sigemptyset(&none);
     ::sigprocmask(SIG_SETMASK, &none, nullptr);
-    ::execv(argv[0], argv.data());
+    ::execv(kSelfExe, argv.data());
+    // Tell the parent why (only async-signal-safe calls here), so that it fails for good at once.
+    const char* why = ::strerrordesc_np(errno);
+    ssize_t ignored = ::write(kChildControlFd, exec_failed_prefix.data(), exec_failed_prefix.size());
+    if (why) ignored = ::write(kChildControlFd, why, std::strlen(why));
+    ignored = ::write(kChildControlFd, "\n", 1);
+    (void)ignored;
     ::_exit(127);
   }
   ::close(fds[1]);
@@ -59,6 +92,7 @@ void ChildProcess::spawn() {
   done_ = false;
   clean_exit_ = false;
   control_buffer_.clear();
+  exec_failure_.clear();
   started_at_ = std::chrono::steady_clock::now();
 }
 
@@ -68,6 +102,10 @@ bool ChildProcess::poll_done() {
   ssize_t n;
   while ((n = ::read(control_fd_, buffer, sizeof(buffer))) > 0) control_buffer_.append(buffer, static_cast<std::size_t>(n));
   if (control_buffer_.find("DONE\n") != std::string::npos) done_ = true;
+  if (exec_failure_.empty() && control_buffer_.rfind(kExecFailed, 0) == 0) {
+    const std::size_t end = control_buffer_.find('\n');
+    if (end != std::string::npos) exec_failure_ = "cannot execute " + control_buffer_.substr(std::strlen(kExecFailed), end - std::strlen(kExecFailed));
+  }
   return done_;
 }
 

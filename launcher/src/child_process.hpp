@@ -16,8 +16,12 @@ class ChildProcess {
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
 
-  // Forks and execs; throws std::runtime_error when that fails.
+  // Forks and execs the running launcher's own image (/proc/self/exe, so a binary deleted or
+  // replaced since the launcher started still runs the same build); throws std::runtime_error
+  // when that fails. An exec that fails in the child is reported by exec_failure().
   void spawn();
+  // Set when the last child could not exec (why, naming the binary): restarting will not help.
+  const std::string& exec_failure() const { return exec_failure_; }
   // Reads the control pipe without blocking; true once the child has reported DONE.
   bool poll_done();
   // Sends a signal (when running).
@@ -40,10 +44,16 @@ class ChildProcess {
   bool done_ = false;
   bool clean_exit_ = false;
   std::string control_buffer_;
+  std::string exec_failure_;
   std::chrono::steady_clock::time_point started_at_;
 };
 
 // The fd number the child finds its control pipe on.
 inline constexpr int kChildControlFd = 3;
+
+// The launcher's own executable (for own-process components). Throws std::runtime_error naming it
+// when it cannot be executed; `note` is set when it was deleted or replaced since the launcher
+// started (the children then run the launcher's running image).
+std::string launcher_executable(std::string& note);
 
 }  // namespace semmap::launcher

@@ -9,10 +9,17 @@
 #include <vector>
 
 #include "semmap/core/config.hpp"
+#include "semmap/core/resource_limits.hpp"
 #include "semmap/runtime/dds_settings.hpp"
 #include "semmap/runtime/registry.hpp"
 
 namespace semmap::launcher {
+
+// The longest wait the launcher accepts (back-off, linger, reset): a day. A larger value would
+// overflow the steady clock's duration when added to now (1e300 s restarted at once).
+inline constexpr double kMaxWaitS = 86400.0;
+// The most restarts of one component (a bound that keeps a crash loop finite).
+inline constexpr int kMaxRestarts = 1000;
 
 struct RestartPolicy {
   int max_restarts = 5;            // restarts of one own-process component before it has failed for good
@@ -40,9 +47,17 @@ struct LaunchConfig {
   std::vector<std::string> run_until_done;  // "robot/name" of components whose completion ends the run
   double linger_s = 1.0;                    // s between the last of those finishing and the stop
   std::vector<ComponentSpec> components;
+  // The top-level limits: section (docs/configuration.md); the defaults when absent.
+  ResourceLimits limits;
+  // Every component's out_dir (resolved), each checked at read time that it can be created and
+  // written: "robot/name" -> folder.
+  std::vector<std::pair<std::string, std::string>> output_dirs;
 };
 
-// Throws config::ConfigError (naming file, line and key) for anything invalid.
+
+// Throws config::ConfigError (naming file, line and key) for anything invalid: besides the keys and
+// values, the files the config names must exist (dds.profiles_file; worlds and sites are read by
+// the components' configure) and every out_dir must be a folder that can be created and written.
 LaunchConfig read_launch_config(const std::string& path, const runtime::ComponentRegistry& registry);
 
 }  // namespace semmap::launcher

@@ -22,19 +22,30 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
-// Waits up to `timeout` for SIGINT, SIGTERM or SIGCHLD; returns the signal, or 0.
-int wait_signal(std::chrono::milliseconds timeout) {
+// The signals the launcher waits for (blocked, taken with sigtimedwait).
+sigset_t launcher_signals() {
   sigset_t set;
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);  // a closed terminal or ssh session: end the run cleanly, like SIGTERM
   sigaddset(&set, SIGCHLD);
+  return set;
+}
+
+bool is_stop_signal(int signo) { return signo == SIGINT || signo == SIGTERM || signo == SIGHUP; }
+
+// Waits up to `timeout` for SIGINT, SIGTERM, SIGHUP or SIGCHLD; returns the signal, or 0.
+int wait_signal(std::chrono::milliseconds timeout) {
+  const sigset_t set = launcher_signals();
   timespec ts{static_cast<time_t>(timeout.count() / 1000), static_cast<long>((timeout.count() % 1000) * 1000000)};
   const int signo = sigtimedwait(&set, nullptr, &ts);
   return signo > 0 ? signo : 0;
 }
 
-std::string signal_name(int signo) { return signo == SIGINT ? "SIGINT" : signo == SIGTERM ? "SIGTERM" : "a signal"; }
+std::string signal_name(int signo) {
+  return signo == SIGINT ? "SIGINT" : signo == SIGTERM ? "SIGTERM" : signo == SIGHUP ? "SIGHUP" : "a signal";
+}
 
 struct Supervised {
   std::unique_ptr<ChildProcess> process;
@@ -58,12 +69,11 @@ std::string host_state_name(runtime::HostState state) {
 }  // namespace
 
 void block_launcher_signals() {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  sigaddset(&set, SIGCHLD);
+  const sigset_t set = launcher_signals();
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  // A closed stdout or stderr (`semmap-launch cfg 2>&1 | head -2`) must not kill the run: writes
+  // then fail with EPIPE and are dropped, and the run still stops cleanly and writes its outputs.
+  ::signal(SIGPIPE, SIG_IGN);
 }
 
 int run_launch(LaunchConfig& config) {
@@ -78,6 +88,13 @@ int run_launch(LaunchConfig& config) {
   std::vector<std::unique_ptr<runtime::ComponentHost>> hosts;
   std::map<std::string, Supervised> children;
   bool any_failed = false;
+
+  // Own-process components run this binary again: name it, before anything starts, when it cannot run.
+  if (std::any_of(config.components.begin(), config.components.end(), [](const ComponentSpec& s) { return s.own_process; })) {
+    std::string note;
+    launcher_executable(note);  // throws naming the binary; main ends the run with 1
+    if (!note.empty()) log.warn(note);
+  }
 
   for (ComponentSpec& spec : config.components) {
     if (spec.own_process) {
@@ -109,7 +126,7 @@ int run_launch(LaunchConfig& config) {
   std::string stop_reason;
   while (true) {
     const int signo = wait_signal(50ms);
-    if (signo == SIGINT || signo == SIGTERM) {
+    if (is_stop_signal(signo)) {
       stop_reason = "received " + signal_name(signo);
       break;
     }
@@ -128,6 +145,12 @@ int run_launch(LaunchConfig& config) {
         }
         if (Clock::now() - child.process->started_at() > std::chrono::duration<double>(config.restart.reset_after_s)) {
           child.next_backoff_s = config.restart.backoff_initial_s;
+        }
+        if (!child.process->exec_failure().empty()) {
+          who.error("process " + how + ": " + child.process->exec_failure() + "; failed for good (restarting cannot help)");
+          child.failed_for_good = true;
+          any_failed = true;
+          continue;
         }
         if (child.restarts >= config.restart.max_restarts) {
           who.error("process " + how + "; restarted " + std::to_string(child.restarts) + " time(s) already: failed for good");
@@ -263,7 +286,7 @@ int run_single_component(LaunchConfig& config, const std::string& full_name, int
   int exit_code = 0;
   while (true) {
     const int signo = wait_signal(50ms);
-    if (signo == SIGINT || signo == SIGTERM) break;
+    if (is_stop_signal(signo)) break;
     const runtime::HostState state = host.poll();
     if (state == runtime::HostState::kFailed) {
       exit_code = 1;

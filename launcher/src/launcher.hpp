@@ -1,13 +1,14 @@
 #pragma once
 // Runs a launch config: inline components as threads of this process, the others as supervised
-// child processes; stops everything on SIGINT/SIGTERM or when the run_until_done set has finished.
+// child processes; stops everything on SIGINT/SIGTERM/SIGHUP or when the run_until_done set has finished.
 
 #include "launch_config.hpp"
 
 namespace semmap::launcher {
 
-// Blocks SIGINT, SIGTERM and SIGCHLD in the calling thread (and so in every thread started after
-// it); the launcher waits for them with sigtimedwait. Call first thing in main.
+// Blocks SIGINT, SIGTERM, SIGHUP and SIGCHLD in the calling thread (and so in every thread started
+// after it); the launcher waits for them with sigtimedwait. Ignores SIGPIPE (a closed stdout or
+// stderr drops the writes, it does not end the run). Call first thing in main.
 void block_launcher_signals();
 
 // Returns the process exit code: 0 when every component ended well, 1 when one failed for good.

@@ -307,6 +307,16 @@ void Node::check_unused(const YAML::Node& yaml, const std::string& path) const {
   }
 }
 
+void read_resource_limits(const Node& node, ResourceLimits& limits) {
+  limits.max_file_bytes = node.optional("max_file_bytes", limits.max_file_bytes);
+  limits.max_decompressed_bytes = node.optional("max_decompressed_bytes", limits.max_decompressed_bytes);
+  limits.max_grid_cells = node.optional("max_grid_cells", limits.max_grid_cells);
+  limits.max_cloud_points = node.optional("max_cloud_points", limits.max_cloud_points);
+  limits.max_elements = node.optional("max_elements", limits.max_elements);
+  node.check(limits.Validate());
+  node.check_all_keys_used();
+}
+
 #define SEMMAP_CONFIG_INSTANTIATE(T)                                                        \
   template T Node::required<T>(const std::string&) const;                                  \
   template T Node::optional<T>(const std::string&, const T&) const;                        \

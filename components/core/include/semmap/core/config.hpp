@@ -15,6 +15,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "semmap/core/options.hpp"
+#include "semmap/core/resource_limits.hpp"
 
 namespace semmap::config {
 
@@ -92,5 +93,9 @@ class Node {
   YAML::Node yaml_;
   std::string path_;
 };
+
+// Reads a limits: mapping (keys: the ResourceLimits fields, each a positive whole number; absent
+// keys keep their value in `limits`), strictly (an unknown key is named), and validates it.
+void read_resource_limits(const Node& node, ResourceLimits& limits);
 
 }  // namespace semmap::config
