@@ -1,5 +1,7 @@
 // semmap: the offline tools, one subcommand per capability, for users with recorded data and no DDS.
 // Each subcommand lives in tools/<name>.cpp.
+#include <signal.h>
+
 #include <CLI/CLI.hpp>
 
 #include <iostream>
@@ -9,9 +11,25 @@
 #include "semmap/core/io_error.hpp"
 #include "tools/tool.hpp"
 
+namespace semmap::tools {
+
+ResourceLimits& cli_limits() {
+  static ResourceLimits limits;
+  return limits;
+}
+
+}  // namespace semmap::tools
+
 int main(int argc, char** argv) {
+  // `semmap ... | head -2`: a closed stdout drops the rest of the printing; the run still finishes
+  // and writes its outputs (SIGPIPE would end it at the first print).
+  ::signal(SIGPIPE, SIG_IGN);
   CLI::App app{"semmap: unsupervised semantic mapping for warehouse robot fleets (offline tools)"};
   app.require_subcommand(1);
+  std::string limits_path;
+  app.add_option("--limits", limits_path,
+                 "YAML raising (or lowering) the resource limits: max_file_bytes, max_decompressed_bytes, "
+                 "max_grid_cells, max_cloud_points, max_elements (docs/configuration.md); before the subcommand");
   const std::vector<semmap::tools::Tool> tools = {
       semmap::tools::add_synth_scans(app),
       semmap::tools::add_info(app),
@@ -36,6 +54,10 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
+    if (!limits_path.empty()) {
+      const semmap::config::Node root = semmap::config::Node::load_file(limits_path);
+      semmap::config::read_resource_limits(root, semmap::tools::cli_limits());
+    }
     for (const auto& tool : tools) {
       if (*tool.command) return tool.run();
     }

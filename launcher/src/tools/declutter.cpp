@@ -6,10 +6,12 @@
 #include <iostream>
 #include <sstream>
 
+#include "semmap/core/bounded_file.hpp"
 #include "semmap/core/io_error.hpp"
 #include "semmap/core/map_server.hpp"
 #include "semmap/declutter/declutter.hpp"
 #include "semmap/declutter/declutter_outputs.hpp"
+#include "tool_outputs.hpp"
 #include "tool.hpp"
 
 namespace semmap::tools {
@@ -35,16 +37,14 @@ std::optional<std::optional<double>> parse_threshold(const std::string& text) {
 
 OccupancyGrid read_map(const DeclutterArgs& args) {
   if (args.occupied_thresh < 0) return read_map_server_yaml(args.map_path);
-  std::ifstream in(args.map_path);
-  if (!in) throw ParseError(args.map_path, 0, "cannot open");
-  std::stringstream text;
-  text << in.rdbuf();
-  MapMetadata metadata = parse_map_metadata(text.str(), args.map_path);
+  // A fifo, a device or a huge file is refused naming it (read_bounded_file throws ParseError).
+  MapMetadata metadata = parse_map_metadata(read_bounded_file(args.map_path, cli_limits()), args.map_path);
   metadata.occupied_thresh = args.occupied_thresh;
   return to_occupancy_grid(read_map_image(metadata.image_path), metadata);
 }
 
 int run_declutter(const DeclutterArgs& args) {
+  check_outputs({{"map", args.map_path}}, {{"--out", args.out_dir, true}});
   const auto threshold = parse_threshold(args.threshold);
   if (!threshold) {
     std::cerr << "semmap declutter: --threshold: expected auto or a number in [0, 1] (got '" << args.threshold << "')\n";
@@ -75,7 +75,11 @@ int run_declutter(const DeclutterArgs& args) {
   if (r.status == declutter::DeclutterStatus::kNoDominantDirections) {
     std::cerr << "semmap declutter: note: " << args.map_path << ": no dominant directions found; nothing removed\n";
   }
-  declutter::write_declutter_outputs(args.out_dir, grid, r, options);
+  {
+    OutputStage stage(args.out_dir);  // every file appears at the end, or none
+    declutter::write_declutter_outputs(stage.staging_dir(), grid, r, options);
+    stage.commit();
+  }
 
   std::printf("%s: %d x %d cells @ %.3f m, %zu occupied\n", args.map_path.c_str(), grid.width, grid.height,
               grid.resolution_m, r.occupied_cells);

@@ -8,6 +8,7 @@
 #include "semmap/core/people_tracks.hpp"
 #include "semmap/flow/build_cliff_map.hpp"
 #include "semmap/flow/cliff_render.hpp"
+#include "tool_outputs.hpp"
 #include "tool.hpp"
 
 namespace semmap::tools {
@@ -21,6 +22,8 @@ struct FlowArgs {
 };
 
 int run_flow(const FlowArgs& args) {
+  check_outputs({{"tracks", args.tracks_path}, {"--map", args.map_path}},
+                {{"--out", args.out_path}, {"--png", args.png_path}});
   std::string format = args.format;
   if (format == "auto") {
     const std::string name = std::filesystem::path(args.tracks_path).filename().string();
@@ -52,13 +55,12 @@ int run_flow(const FlowArgs& args) {
     std::cerr << "semmap flow: the map is empty: nothing written\n";
     return 1;
   }
-  if (const auto dir = std::filesystem::path(args.out_path).parent_path(); !dir.empty()) std::filesystem::create_directories(dir);
-  flow::write_cliff_csv(args.out_path, b.map, args.header);
+  write_output_file(args.out_path, [&](const std::string& path) { flow::write_cliff_csv(path, b.map, args.header); });
   if (!args.png_path.empty()) {
     flow::CliffRenderOptions render;
     render.title = "semmap flow: " + std::filesystem::path(args.tracks_path).filename().string();
     render.background = background;
-    flow::write_cliff_png(args.png_path, b.map, render);
+    write_output_file(args.png_path, [&](const std::string& path) { flow::write_cliff_png(path, b.map, render); });
   }
   std::size_t with_mixture = 0, two_or_more = 0;
   for (const auto& l : b.map.locations) {

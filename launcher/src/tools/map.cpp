@@ -13,6 +13,7 @@
 #include "semmap/mapping/offline_mapper.hpp"
 #include "semmap/mapping/scan_sources.hpp"
 #include "semmap/mapping/mapping_params.hpp"
+#include "tool_outputs.hpp"
 #include "tool.hpp"
 
 namespace semmap::tools {
@@ -35,6 +36,9 @@ int map(const MapArgs& args) {
     std::cerr << "semmap map: --odometry goes with --scans\n";
     return 2;
   }
+  check_outputs({{"--scans", args.scans_dir}, {"--odometry", args.odometry_tum}, {"--carmen", args.carmen_log},
+                 {"--kitti", args.kitti_dir}, {"--params", args.params_file}},
+                {{"--out", args.out_dir, true}});
   std::unique_ptr<mapping::ScanSource> source;
   if (!args.scans_dir.empty()) source = mapping::open_scan_directory(args.scans_dir, args.odometry_tum, args.rate_hz);
   if (!args.carmen_log.empty()) source = mapping::open_carmen(args.carmen_log, args.carmen_max_range_m);
@@ -59,20 +63,20 @@ int map(const MapArgs& args) {
     return 1;
   }
 
-  std::filesystem::create_directories(args.out_dir);
-  const std::string out = args.out_dir + "/";
-  write_tum(out + "trajectory.tum", result.scan_poses);
-  write_map_keyframes(args.out_dir, {result.keyframe_poses, result.keyframe_clouds});
-  write_tum(out + "odometry.tum", result.odometry_poses);
-  write_g2o(out + "graph.g2o", result.graph);
-  write_pcd(out + "map.pcd", result.map);
+  OutputStage stage(args.out_dir);  // every file appears at the end, or none
+  write_tum(stage.path("trajectory.tum"), result.scan_poses);
+  write_map_keyframes(stage.staging_dir(), {result.keyframe_poses, result.keyframe_clouds});
+  write_tum(stage.path("odometry.tum"), result.odometry_poses);
+  write_g2o(stage.path("graph.g2o"), result.graph);
+  write_pcd(stage.path("map.pcd"), result.map);
   std::vector<mapping::LoopLine> loops;
   for (const auto& a : result.loop_closure_attempts) {
     if (!a.accepted) continue;
     loops.push_back({result.keyframe_poses[a.old_keyframe].T_frame_body.translation(),
                      result.keyframe_poses[a.new_keyframe].T_frame_body.translation()});
   }
-  mapping::write_map_png(out + "map.png", result.map, result.scan_poses, result.keyframe_poses, loops);
+  mapping::write_map_png(stage.path("map.png"), result.map, result.scan_poses, result.keyframe_poses, loops);
+  stage.commit();
 
   const double odometry_rate = result.odometry_ms_total > 0 ? 1000.0 * static_cast<double>(result.scans) / result.odometry_ms_total : 0.0;
   std::printf("%zu scans (%zu not registered), %zu keyframes, %zu loop closures accepted of %zu tried\n", result.scans,

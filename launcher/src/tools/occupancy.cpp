@@ -18,6 +18,7 @@
 #include "semmap/occupancy/occupancy_mapper.hpp"
 #include "semmap/occupancy/occupancy_params.hpp"
 #include "semmap/occupancy/occupancy_render.hpp"
+#include "tool_outputs.hpp"
 #include "tool.hpp"
 
 namespace semmap::tools {
@@ -47,6 +48,9 @@ PointCloud occupied_voxels(const occupancy::VoxelOccupancyMap& map, double proba
 }
 
 int run_occupancy(const OccupancyArgs& args) {
+  check_outputs({{"--map-dir", args.map_dir}, {"--params", args.params_file}, {"--truth", args.truth_yaml},
+                 {"--align-to", args.align_to_tum}},
+                {{"--out", args.out_dir, true}});
   occupancy::OccupancyOptions options;
   if (!args.params_file.empty()) {
     const config::Node root = config::Node::load_file(args.params_file);
@@ -112,11 +116,10 @@ int run_occupancy(const OccupancyArgs& args) {
   // The mapper's grid has room to grow on every side; the saved map holds the known part.
   const OccupancyGrid grid = cropped_to_known(mapper.grid());
 
-  std::filesystem::create_directories(args.out_dir);
-  const std::string out = args.out_dir + "/";
-  write_map_server(out + "occupancy.yaml", grid);
-  occupancy::write_occupancy_png(out + "occupancy.png", grid, mapper.keyframe_poses(), args.png_size);
-  write_pcd(out + "occupied_voxels.pcd", occupied_voxels(voxels, options.band.occupied_probability));
+  OutputStage stage(args.out_dir);  // every file appears at the end, or none
+  write_map_server(stage.path("occupancy.yaml"), grid);
+  occupancy::write_occupancy_png(stage.path("occupancy.png"), grid, mapper.keyframe_poses(), args.png_size);
+  write_pcd(stage.path("occupied_voxels.pcd"), occupied_voxels(voxels, options.band.occupied_probability));
 
   std::size_t free = 0, occupied = 0;
   for (const auto c : grid.cells) {
@@ -165,7 +168,7 @@ int run_occupancy(const OccupancyArgs& args) {
   if (!args.truth_yaml.empty()) {
     const OccupancyGrid truth = read_map_server_yaml(args.truth_yaml);
     const occupancy::MapAgreement a = occupancy::compare_maps(grid, truth);
-    occupancy::write_comparison_png(out + "comparison.png", grid, truth, args.png_size);
+    occupancy::write_comparison_png(stage.path("comparison.png"), grid, truth, args.png_size);
     summary["truth"] = {{"map", args.truth_yaml}, {"compared_cells", a.compared}, {"accuracy", a.accuracy()},
                         {"accuracy_within_one_cell", a.accuracy_within_one_cell()},
                         {"free_as_occupied", a.free_as_occupied}, {"occupied_as_free", a.occupied_as_free},
@@ -174,7 +177,12 @@ int run_occupancy(const OccupancyArgs& args) {
                 args.truth_yaml.c_str(), 100.0 * a.accuracy(), a.compared, a.free_as_occupied, a.occupied_as_free,
                 100.0 * a.accuracy_within_one_cell());
   }
-  std::ofstream(out + "occupancy.json") << summary.dump(2) << "\n";
+  {
+    std::ofstream json(stage.path("occupancy.json"));
+    json << summary.dump(2) << "\n";
+    if (!json.flush()) throw std::runtime_error(args.out_dir + "/occupancy.json: write failed");
+  }
+  stage.commit();
   std::printf("wrote occupancy.yaml, occupancy.pgm, occupancy.png, occupied_voxels.pcd, occupancy.json%s to %s\n",
               args.truth_yaml.empty() ? "" : ", comparison.png", args.out_dir.c_str());
   return 0;

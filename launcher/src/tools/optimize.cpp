@@ -17,6 +17,7 @@
 #include "semmap/core/io_error.hpp"
 #include "semmap/pose_graph/initialization.hpp"
 #include "semmap/pose_graph/pose_graph_optimizer.hpp"
+#include "tool_outputs.hpp"
 #include "tool.hpp"
 
 namespace semmap::tools {
@@ -43,6 +44,7 @@ const std::map<std::string, OptimizerOptions::Init>& init_kinds() {
 
 int run_optimize(const OptimizeArgs& args) {
   const char* const me = "semmap optimize: ";
+  check_outputs({{"in", args.in}}, {{"--out", args.out}});
   OptimizerOptions options;
   options.init = init_kinds().at(args.init);
   options.robust_loss = args.robust;
@@ -78,13 +80,9 @@ int run_optimize(const OptimizeArgs& args) {
     return 2;
   }
 
-  const std::string tmp = args.out + ".tmp";
   try {
-    write_g2o(tmp, r.graph);
-    std::filesystem::rename(tmp, args.out);
+    write_output_file(args.out, [&](const std::string& path) { write_g2o(path, r.graph); });
   } catch (const std::exception& e) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
     std::cerr << me << args.out << ": cannot write the result: " << e.what() << "\n";
     return 1;
   }

@@ -12,9 +12,11 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <string_view>
 
 #include "cloud_input.hpp"
+#include "semmap/core/bounded_file.hpp"
 #include "semmap/core/file_listing.hpp"
 #include "semmap/core/io_error.hpp"
 #include "semmap/core/map_server.hpp"
@@ -24,6 +26,7 @@
 #include "semmap/places/place_hierarchy.hpp"
 #include "semmap/places/places_output.hpp"
 #include "semmap/places/rand_index.hpp"
+#include "tool_outputs.hpp"
 #include "tool.hpp"
 
 namespace semmap::tools {
@@ -63,8 +66,8 @@ std::vector<std::string> csv_fields(const std::string& line) {
 // seq -> column -> label, from a CSV with a header naming a "seq" column (robotK/places.csv).
 std::map<std::uint64_t, std::map<std::string, std::string>> read_labels(const std::string& path,
                                                                          std::vector<std::string>& columns) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open the labels file");
+  // A fifo, a device or a huge file is refused naming it (read_bounded_file throws ParseError).
+  std::istringstream in(read_bounded_file(path, cli_limits()));
   std::string line;
   if (!std::getline(in, line)) throw ParseError(path, 1, "empty: expected a header such as seq,stamp_ns,region,aisle");
   const std::vector<std::string> header = csv_fields(line);
@@ -183,6 +186,12 @@ int run_places(PlacesArgs args) {
     std::cerr << "semmap places: no scans: give SCAN files or --scans DIR with .pcd/.ply files\n";
     return 2;
   }
+  {
+    std::vector<NamedPath> inputs = {{"--scans", args.scans_dir}, {"--poses", args.poses_tum}, {"--map", args.map_yaml},
+                                     {"--labels", args.labels_csv}};
+    for (const std::string& f : args.scans) inputs.push_back({"SCAN", f});
+    check_outputs(inputs, {{"--out", args.out_dir, true}});
+  }
   std::vector<std::string> kept;
   for (std::size_t i = 0; i < files.size(); i += static_cast<std::size_t>(args.every)) kept.push_back(files[i]);
   files = std::move(kept);
@@ -229,15 +238,15 @@ int run_places(PlacesArgs args) {
   const places::PlaceCategories categories = places::categorise_places(descriptors, args.delta);
   const double cluster_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - cluster_start).count();
 
-  fs::create_directories(args.out_dir);
+  OutputStage stage(args.out_dir);  // every file appears at the end, or none
   std::vector<std::string> names;
   for (const std::string& f : files) names.push_back(fs::path(f).filename().string());
   {
-    std::ofstream out(args.out_dir + "/places.json");
+    std::ofstream out(stage.path("places.json"));
     out << places::places_json(categories, names, args.options) << "\n";
-    if (!out) throw std::runtime_error(args.out_dir + "/places.json: cannot write");
+    if (!out.flush()) throw std::runtime_error(args.out_dir + "/places.json: cannot write");
   }
-  places::write_dendrogram_png(args.out_dir + "/dendrogram.png", categories);
+  places::write_dendrogram_png(stage.path("dendrogram.png"), categories);
   std::string wrote = "places.json, dendrogram.png";
   if (!args.poses_tum.empty()) {
     const Trajectory poses = read_tum(args.poses_tum);
@@ -256,9 +265,10 @@ int run_places(PlacesArgs args) {
     }
     std::optional<OccupancyGrid> map;
     if (!args.map_yaml.empty()) map = read_map_server_yaml(args.map_yaml);
-    places::write_positions_png(args.out_dir + "/positions.png", categories, positions, 1200, map ? &*map : nullptr);
+    places::write_positions_png(stage.path("positions.png"), categories, positions, 1200, map ? &*map : nullptr);
     wrote += ", positions.png";
   }
+  stage.commit();
   std::printf("%zu scans, %d categories at delta %.6g (sizes", files.size(), categories.category_count(), args.delta);
   for (int leaf : categories.leaf_of_category) std::printf(" %zu", categories.nodes[static_cast<std::size_t>(leaf)].scans.size());
   std::printf(")\n");

@@ -9,6 +9,7 @@
 #include "semmap/shelves/site_profile.hpp"
 #include "semmap/shelves/slot_edits.hpp"
 #include "cloud_input.hpp"
+#include "tool_outputs.hpp"
 #include "tool.hpp"
 
 namespace semmap::tools {
@@ -20,6 +21,8 @@ struct ShelvesArgs {
 };
 
 int run_shelves(const ShelvesArgs& args) {
+  check_outputs({{"cloud", args.cloud_path}, {"--site", args.site_path}, {"--edits", args.edits_path}},
+                {{"--out", args.out_path, false, {with_extension(args.out_path, ".geojson")}}, {"--png", args.png_path}});
   const shelves::SiteProfile site = shelves::read_site_profile(args.site_path);
   PointCloud cloud;
   if (!read_cloud(args.cloud_path, cloud)) {
@@ -42,9 +45,10 @@ int run_shelves(const ShelvesArgs& args) {
     std::printf("edits %s: %zu removed, %zu added\n", args.edits_path.c_str(), applied.removed, applied.added);
     for (const auto& u : applied.unmatched) std::cerr << "semmap shelves: " << args.edits_path << ": " << u << "\n";
   }
-  if (const auto dir = std::filesystem::path(args.out_path).parent_path(); !dir.empty()) std::filesystem::create_directories(dir);
-  write_pick_slots(args.out_path, slots);
-  if (!args.png_path.empty()) shelves::write_shelves_png(args.png_path, d, slots, args.png_size);
+  write_output_file(args.out_path, [&](const std::string& path) { write_pick_slots(path, slots); });  // + .geojson
+  if (!args.png_path.empty()) {
+    write_output_file(args.png_path, [&](const std::string& path) { shelves::write_shelves_png(path, d, slots, args.png_size); });
+  }
 
   std::printf("%zu racks, %zu pick-slots; %zu poles (%zu pole points of %zu in the band), pole spacing %.2f m%s, w_a %.2f m%s; %.2f s\n",
               d.racks.size(), slots.size(), d.poles, d.pole_points, d.points_in_band, d.pole_spacing_m,

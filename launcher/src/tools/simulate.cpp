@@ -3,6 +3,7 @@
 
 #include "semmap/sim/outputs.hpp"
 #include "semmap/sim/world.hpp"
+#include "tool_outputs.hpp"
 #include "tool.hpp"
 
 namespace semmap::tools {
@@ -20,14 +21,17 @@ int simulate(const SimulateArgs& args) {
     std::cerr << "semmap simulate: " << error->field << ": " << error->rule << "\n";
     return 2;
   }
+  check_outputs({{"--world", args.world}}, {{"--out", args.out_dir, true}});
   const semmap::sim::BuiltWorld world = semmap::sim::build_world(semmap::sim::read_world(args.world));
   std::size_t production = 0;
   for (const auto& slot : world.pick_slots) production += slot.in_production;
   std::cerr << "semmap simulate: world " << world.world.name << ": " << world.racks.size() << " racks, "
             << world.pick_slots.size() << " pick-slots (" << production << " in production), " << world.boxes.size()
             << " boxes\n";
-  semmap::sim::write_ground_truth(world, args.out_dir + "/ground_truth");
+  semmap::OutputStage stage(args.out_dir);  // every file appears at the end, or none
+  semmap::sim::write_ground_truth(world, stage.path("ground_truth"));
   if (args.ground_truth_only) {
+    stage.commit();
     std::cout << "wrote the ground truth to " << args.out_dir << "/ground_truth\n";
     return 0;
   }
@@ -35,13 +39,14 @@ int simulate(const SimulateArgs& args) {
   std::cerr << "semmap simulate: " << simulation.step_count() << " steps x " << args.options.robots << " robot(s) at "
             << args.options.lidar.rate_hz << " Hz\n";
   std::size_t last_percent = 0;
-  const auto summary = semmap::sim::write_simulation_run(simulation, args.out_dir, [&](std::size_t i, std::size_t n) {
+  const auto summary = semmap::sim::write_simulation_run(simulation, stage.staging_dir(), [&](std::size_t i, std::size_t n) {
     const std::size_t percent = 100 * i / n;
     if (percent >= last_percent + 10 || i == n) {
       last_percent = percent;
       std::cerr << "semmap simulate: " << percent << "% (" << i << " of " << n << " steps)\n";
     }
   });
+  stage.commit();
   std::cout << "wrote " << summary.scans << " scans (" << summary.points << " points), " << summary.detections
             << " people detections and the ground truth to " << args.out_dir << "\n";
   return 0;

@@ -10,6 +10,7 @@
 #include "semmap/storage/storage_finder.hpp"
 #include "semmap/storage/storage_output.hpp"
 #include "semmap/storage/storage_render.hpp"
+#include "tool_outputs.hpp"
 #include "tool.hpp"
 
 namespace semmap::tools {
@@ -23,6 +24,8 @@ struct StorageArgs {
 };
 
 int run_storage(StorageArgs args) {
+  check_outputs({{"--map", args.map_yaml}, {"--flow", args.flow_csv}, {"--slots", args.slots_json}},
+                {{"--out", args.out_dir, true}});
   args.options.busy_share = args.busy_percent / 100.0;
   if (auto e = args.options.Validate()) {
     const std::string flag = e->field == "busy_share" ? "--busy-percent" : e->field == "clearance_m" ? "--clearance"
@@ -47,8 +50,10 @@ int run_storage(StorageArgs args) {
 
   const storage::StorageResult result = storage::find_storage(map, flow, slots, args.options);
   for (const std::string& note : result.notes) std::cerr << "semmap storage: note: " << note << "\n";
-  storage::write_storage(args.out_dir, result, args.options);
-  storage::write_storage_png(args.out_dir + "/storage.png", map, result, args.png_size);
+  OutputStage stage(args.out_dir);  // every file appears at the end, or none
+  storage::write_storage(stage.staging_dir(), result, args.options);
+  storage::write_storage_png(stage.path("storage.png"), map, result, args.png_size);
+  stage.commit();
   std::printf("%zu storage regions, %.1f m2 of %.1f m2 traversable", result.regions.size(), result.storage_area_m2,
               result.traversable_area_m2);
   if (result.used_flow) {

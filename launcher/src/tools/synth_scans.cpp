@@ -6,6 +6,7 @@
 #include "semmap/core/pcd.hpp"
 #include "semmap/core/synthetic_scans.hpp"
 #include "semmap/core/tum.hpp"
+#include "tool_outputs.hpp"
 #include "tool.hpp"
 
 namespace semmap::tools {
@@ -15,14 +16,16 @@ int synth_scans(const std::string& out_dir, const semmap::SyntheticScanOptions& 
     std::cerr << "semmap synth-scans: --" << error->field << ": " << error->rule << "\n";
     return 2;
   }
-  std::filesystem::create_directories(out_dir);
+  check_outputs({}, {{"--out", out_dir, true}});
   const semmap::SyntheticSequence sequence = semmap::make_synthetic_sequence(options);
+  semmap::OutputStage stage(out_dir);  // every file appears at the end, or none
   for (std::size_t i = 0; i < sequence.scans.size(); ++i) {
     char name[32];
-    std::snprintf(name, sizeof(name), "/%06zu.pcd", i);
-    semmap::write_pcd(out_dir + name, sequence.scans[i]);
+    std::snprintf(name, sizeof(name), "%06zu.pcd", i);
+    semmap::write_pcd(stage.path(name), sequence.scans[i]);
   }
-  semmap::write_tum(out_dir + "/ground_truth.tum", sequence.T_map_sensor);
+  semmap::write_tum(stage.path("ground_truth.tum"), sequence.T_map_sensor);
+  stage.commit();
   std::cout << "wrote " << sequence.scans.size() << " scans (" << sequence.scans.front().size()
             << " points in the first) and ground_truth.tum to " << out_dir << "\n";
   return 0;

@@ -8,12 +8,17 @@
 #include <memory>
 #include <vector>
 
+#include "semmap/core/resource_limits.hpp"
+
 namespace semmap::tools {
 
 struct Tool {
   CLI::App* command = nullptr;
   std::function<int()> run;
 };
+
+// The limits of this run: the defaults, or those of `semmap --limits FILE.yaml`.
+ResourceLimits& cli_limits();
 
 Tool add_synth_scans(CLI::App& app);
 Tool add_info(CLI::App& app);
