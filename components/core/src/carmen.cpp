@@ -1,6 +1,8 @@
 #include "semmap/core/carmen.hpp"
 
+#include <algorithm>
 #include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -12,6 +14,7 @@
 #include <zlib.h>
 
 #include "semmap/core/io_error.hpp"
+#include "semmap/core/mapped_file.hpp"
 #include "semmap/core/text_fields.hpp"
 
 namespace semmap {
@@ -21,7 +24,6 @@ using text::is_blank;
 using text::parse_finite;
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr std::size_t kMaxInflatedBytes = std::size_t{1} << 30;  // a gzip bomb stops here, not in the allocator
 
 void split_words(std::string_view line, std::vector<std::string_view>& words) {
   words.clear();
@@ -107,9 +109,53 @@ Odometry2D parse_odom(const std::vector<std::string_view>& f, const LineParser& 
   return odom;
 }
 
+// Parses a log line by line, so that a gzip stream need not be held whole: only the parsed
+// messages grow, and their count is bounded.
+class LogBuilder {
+ public:
+  LogBuilder(const std::string& file, const ResourceLimits& limits) : file_(file), limits_(limits) {}
+
+  void add_line(std::string_view line) {
+    ++line_no_;
+    split_words(line, words_);
+    if (words_.empty() || words_[0].front() == '#') return;
+    if (words_[0] == "FLASER" || words_[0] == "ODOM") {
+      if (log_.front_scans.size() + log_.odometry.size() >= limits_.max_elements) {
+        throw ParseError(file_, line_no_, "more than the limit max_elements = " + std::to_string(limits_.max_elements) +
+                                              " FLASER and ODOM messages");
+      }
+    }
+    if (words_[0] == "FLASER") {
+      log_.front_scans.push_back(parse_flaser(words_, LineParser(file_, line_no_, "FLASER")));
+    } else if (words_[0] == "ODOM") {
+      log_.odometry.push_back(parse_odom(words_, LineParser(file_, line_no_, "ODOM")));
+    } else {
+      ++log_.skipped_messages[std::string(words_[0])];
+    }
+  }
+
+  // Every line of `text` but a last one without its newline, which is returned.
+  std::string_view add_complete_lines(std::string_view text) {
+    for (std::size_t eol = text.find('\n'); eol != std::string_view::npos; eol = text.find('\n')) {
+      add_line(text.substr(0, eol));
+      text.remove_prefix(eol + 1);
+    }
+    return text;
+  }
+
+  CarmenLog take() { return std::move(log_); }
+
+ private:
+  const std::string& file_;
+  const ResourceLimits& limits_;
+  CarmenLog log_;
+  std::vector<std::string_view> words_;
+  std::size_t line_no_ = 0;
+};
+
 // Inflates a whole gzip file (several members are allowed, as gzip itself allows) through fixed-size
-// buffers; only the text grows, and only up to kMaxInflatedBytes.
-std::string gunzip(std::istream& in, const std::string& path) {
+// buffers and parses it as it comes; at most limits.max_decompressed_bytes are inflated.
+CarmenLog parse_gzip(std::string_view compressed, const std::string& path, const ResourceLimits& limits) {
   z_stream zs{};
   if (inflateInit2(&zs, 16 + MAX_WBITS) != Z_OK) throw ParseError(path, 0, "cannot initialise zlib");
   struct End {
@@ -117,17 +163,19 @@ std::string gunzip(std::istream& in, const std::string& path) {
     ~End() { inflateEnd(zs); }
   } end_at_exit{&zs};
 
-  std::vector<char> input(1 << 16);
+  LogBuilder builder(path, limits);
   std::vector<char> output(1 << 18);
-  std::string text;
+  std::string partial_line;  // the end of one block, continued in the next
+  std::uint64_t inflated_bytes = 0;
   bool member_complete = false;
+  std::size_t next_in = 0;
   for (;;) {
     if (zs.avail_in == 0) {
-      in.read(input.data(), static_cast<std::streamsize>(input.size()));
-      const auto got = static_cast<uInt>(in.gcount());
+      const std::size_t got = std::min<std::size_t>(compressed.size() - next_in, 1u << 20);
       if (got == 0) break;
-      zs.next_in = reinterpret_cast<const Bytef*>(input.data());
-      zs.avail_in = got;
+      zs.next_in = reinterpret_cast<const Bytef*>(compressed.data() + next_in);
+      zs.avail_in = static_cast<uInt>(got);
+      next_in += got;
     }
     if (member_complete) {  // bytes after a member: they must be another member
       inflateReset(&zs);
@@ -136,8 +184,25 @@ std::string gunzip(std::istream& in, const std::string& path) {
     zs.next_out = reinterpret_cast<Bytef*>(output.data());
     zs.avail_out = static_cast<uInt>(output.size());
     const int rc = inflate(&zs, Z_NO_FLUSH);
-    text.append(output.data(), output.size() - zs.avail_out);
-    if (text.size() > kMaxInflatedBytes) throw ParseError(path, 0, "gzip data inflates to more than 1 GiB");
+    const std::size_t produced = output.size() - zs.avail_out;
+    inflated_bytes += produced;
+    if (inflated_bytes > limits.max_decompressed_bytes) {
+      throw ParseError(path, 0, "gzip data inflates to more than the limit max_decompressed_bytes = " +
+                                    std::to_string(limits.max_decompressed_bytes) + " bytes");
+    }
+    std::string_view block(output.data(), produced);
+    if (!partial_line.empty()) {
+      const std::size_t eol = block.find('\n');
+      partial_line.append(block.substr(0, eol));
+      if (eol == std::string_view::npos) {
+        block = {};
+      } else {
+        builder.add_line(partial_line);
+        partial_line.clear();
+        block.remove_prefix(eol + 1);
+      }
+    }
+    partial_line.append(builder.add_complete_lines(block));
     if (rc == Z_STREAM_END) {
       member_complete = true;
     } else if (rc == Z_OK || (rc == Z_BUF_ERROR && zs.avail_in == 0)) {
@@ -146,9 +211,9 @@ std::string gunzip(std::istream& in, const std::string& path) {
       throw ParseError(path, 0, std::string("corrupt gzip stream: ") + (zs.msg != nullptr ? zs.msg : zError(rc)));
     }
   }
-  if (in.bad()) throw ParseError(path, 0, "read error");
   if (!member_complete) throw ParseError(path, 0, "truncated gzip stream");
-  return text;
+  if (!partial_line.empty()) builder.add_line(partial_line);
+  return builder.take();
 }
 
 void append_number(std::string& out, double value) {
@@ -236,42 +301,23 @@ double carmen_flaser_angle_increment_rad(std::size_t num_readings) {
   }
 }
 
-CarmenLog parse_carmen(const std::string& text, const std::string& file) {
-  CarmenLog log;
-  const std::string_view all(text);
-  std::vector<std::string_view> words;
-  std::size_t line_no = 0;
-  for (std::size_t begin = 0; begin < all.size();) {
-    std::size_t end = all.find('\n', begin);
-    if (end == std::string_view::npos) end = all.size();
-    ++line_no;
-    split_words(all.substr(begin, end - begin), words);
-    begin = end + 1;
-    if (words.empty() || words[0].front() == '#') continue;
-    if (words[0] == "FLASER") {
-      log.front_scans.push_back(parse_flaser(words, LineParser(file, line_no, "FLASER")));
-    } else if (words[0] == "ODOM") {
-      log.odometry.push_back(parse_odom(words, LineParser(file, line_no, "ODOM")));
-    } else {
-      ++log.skipped_messages[std::string(words[0])];
-    }
-  }
-  return log;
+CarmenLog parse_carmen(const std::string& text, const std::string& file, const ResourceLimits& limits) {
+  LogBuilder builder(file, limits);
+  const std::string_view rest = builder.add_complete_lines(text);
+  if (!rest.empty()) builder.add_line(rest);
+  return builder.take();
 }
 
-CarmenLog read_carmen(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(path, 0, "cannot open the file");
-  char magic[2] = {0, 0};
-  in.read(magic, 2);
-  const bool gzip = in.gcount() == 2 && static_cast<unsigned char>(magic[0]) == 0x1f &&
-                    static_cast<unsigned char>(magic[1]) == 0x8b;
-  in.clear();
-  in.seekg(0);
-  if (gzip) return parse_carmen(gunzip(in, path), path);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw ParseError(path, 0, "read error");
-  return parse_carmen(text, path);
+CarmenLog read_carmen(const std::string& path, const ResourceLimits& limits) {
+  const MappedFile file(path, limits);
+  const std::string_view bytes = file.bytes();
+  const bool gzip = bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f &&
+                    static_cast<unsigned char>(bytes[1]) == 0x8b;
+  if (gzip) return parse_gzip(bytes, path, limits);
+  LogBuilder builder(path, limits);
+  const std::string_view rest = builder.add_complete_lines(bytes);
+  if (!rest.empty()) builder.add_line(rest);
+  return builder.take();
 }
 
 void write_carmen(const std::string& path, const CarmenLog& log) {

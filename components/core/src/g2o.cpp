@@ -13,6 +13,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include "semmap/core/bounded_file.hpp"
 #include "semmap/core/io_error.hpp"
 
 namespace semmap {
@@ -130,7 +131,13 @@ class LineParser {
     Eigen::Matrix<double, N, N> info;
     std::size_t k = first;
     for (int r = 0; r < N; ++r) {
-      for (int c = r; c < N; ++c, ++k) info(r, c) = info(c, r) = number(k, names[k]);
+      for (int c = r; c < N; ++c, ++k) {
+        info(r, c) = info(c, r) = number(k, names[k]);
+        if (std::abs(info(r, c)) > kG2oMaxInformation) {
+          fail(names[k] + " = " + std::string(fields_[k]) + " is beyond the information limit of 1e150 (its products " +
+               "overflow: an optimiser would compute inf poses)");
+        }
+      }
     }
     for (int r = 0; r < N; ++r) {
       if (info(r, r) < 0.0) {
@@ -178,7 +185,7 @@ const PoseGraph::Vertex* PoseGraph::find(int id) const {
   return it != vertices.end() && it->id == id ? &*it : nullptr;
 }
 
-PoseGraph parse_g2o(const std::string& text, const std::string& file) {
+PoseGraph parse_g2o(const std::string& text, const std::string& file, const ResourceLimits& limits) {
   PoseGraph graph;
   std::unordered_map<int, VertexSeen> seen;
   std::vector<std::pair<int, std::size_t>> fixes;  // id, line
@@ -198,6 +205,9 @@ PoseGraph parse_g2o(const std::string& text, const std::string& file) {
     if (fields.empty() || fields[0][0] == '#') continue;
     const LineParser p(file, line_no, fields);
     const std::string_view tag = fields[0];
+    if (seen.size() + graph.edges.size() + fixes.size() >= limits.max_elements) {
+      p.fail("more than the limit max_elements = " + std::to_string(limits.max_elements) + " vertices, edges and fixes");
+    }
 
     if (tag == "FIX") {
       if (fields.size() < 2) p.fail("FIX expects at least 1 vertex id, got 0");
@@ -276,12 +286,8 @@ PoseGraph parse_g2o(const std::string& text, const std::string& file) {
   return graph;
 }
 
-PoseGraph read_g2o(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(path, 0, "cannot open the file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_g2o(text.str(), path);
+PoseGraph read_g2o(const std::string& path, const ResourceLimits& limits) {
+  return parse_g2o(read_bounded_file(path, limits), path, limits);
 }
 
 namespace {
@@ -335,6 +341,9 @@ void write_g2o(const std::string& path, const PoseGraph& graph) {
     if (v.id < 0 || (k > 0 && vertices[k - 1]->id == v.id)) {
       refuse("vertex id " + std::to_string(v.id) + " is negative or repeated");
     }
+    if (v.has_estimate && !v.T_world_vertex.matrix().allFinite()) {
+      refuse("vertex " + std::to_string(v.id) + " has a pose that is not finite (the reader would refuse it)");
+    }
     if (se2 && v.has_estimate && !is_planar(v.T_world_vertex)) {
       refuse("vertex " + std::to_string(v.id) + " is not planar in a 2D graph");
     }
@@ -351,6 +360,9 @@ void write_g2o(const std::string& path, const PoseGraph& graph) {
     if (e.information.rows() != n || e.information.cols() != n) {
       refuse(name + " has a " + std::to_string(e.information.rows()) + "x" + std::to_string(e.information.cols()) +
              " information matrix, expected " + std::to_string(n) + "x" + std::to_string(n));
+    }
+    if (!e.T_from_to.matrix().allFinite() || !e.information.allFinite()) {
+      refuse(name + " has a measurement or information entry that is not finite (the reader would refuse it)");
     }
     if (se2 && !is_planar(e.T_from_to)) refuse(name + " is not planar in a 2D graph");
   }

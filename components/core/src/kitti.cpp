@@ -4,15 +4,17 @@
 #include <fstream>
 #include <vector>
 
+#include "semmap/core/bounded_file.hpp"
 #include "semmap/core/io_error.hpp"
 
 namespace semmap {
 
-PointCloud read_kitti_bin(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(path, 0, "cannot open the file");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+PointCloud read_kitti_bin(const std::string& path, const ResourceLimits& limits) {
   constexpr std::size_t kRecord = 4 * sizeof(float);
+  // The point count is known from the size: checked before the bytes are read.
+  check_claimed_count(path, 0, "points (16-byte records)", checked_file_size(path, limits) / kRecord,
+                      limits.max_cloud_points, 0, 0);
+  const std::string bytes = read_bounded_file(path, limits);
   if (bytes.size() % kRecord != 0) {
     throw ParseError(path, 0, "size " + std::to_string(bytes.size()) +
                                   " bytes is not a multiple of 16 (x, y, z, reflectance as float32)");

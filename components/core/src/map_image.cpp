@@ -88,6 +88,51 @@ class PgmReader {
   std::size_t line_ = 1;
 };
 
+// A map of width x height cells, checked before its pixels are allocated.
+void check_image_cells(const std::string& file, std::size_t line, std::uint64_t width, std::uint64_t height,
+                       const ResourceLimits& limits) {
+  // Each side is below 2^32 here, so the product cannot overflow 64 bits.
+  if (width * height > limits.max_grid_cells) {
+    throw ParseError(file, line, "the image is " + std::to_string(width) + " x " + std::to_string(height) + " = " +
+                                     std::to_string(width * height) + " cells, more than the limit max_grid_cells = " +
+                                     std::to_string(limits.max_grid_cells));
+  }
+}
+
+std::uint32_t big_endian32(std::string_view bytes, std::size_t at) {
+  std::uint32_t v = 0;
+  for (std::size_t i = 0; i < 4; ++i) v = (v << 8) | static_cast<unsigned char>(bytes[at + i]);
+  return v;
+}
+
+std::uint32_t little_endian(std::string_view bytes, std::size_t at, std::size_t count) {
+  std::uint32_t v = 0;
+  for (std::size_t i = count; i-- > 0;) v = (v << 8) | static_cast<unsigned char>(bytes[at + i]);
+  return v;
+}
+
+// The size the image's header states, read before OpenCV decodes (and allocates) anything: PNG
+// (IHDR, the first chunk) and BMP. Other formats are refused: their size is not checked.
+void check_header_size(std::string_view bytes, const std::string& path, const ResourceLimits& limits) {
+  static constexpr char kPngMagic[] = "\x89PNG\r\n\x1a\n";
+  if (bytes.size() >= 8 && bytes.substr(0, 8) == std::string_view(kPngMagic, 8)) {
+    if (bytes.size() < 24 || bytes.substr(12, 4) != "IHDR") throw ParseError(path, 0, "PNG without an IHDR header chunk");
+    check_image_cells(path, 0, big_endian32(bytes, 16), big_endian32(bytes, 20), limits);
+    return;
+  }
+  if (bytes.size() >= 2 && bytes.substr(0, 2) == "BM") {
+    if (bytes.size() < 26) throw ParseError(path, 0, "truncated BMP header");
+    const bool core_header = little_endian(bytes, 14, 4) == 12;  // OS/2 BITMAPCOREHEADER: 16-bit sides
+    const std::uint32_t width = little_endian(bytes, 18, core_header ? 2 : 4);
+    std::uint32_t height = little_endian(bytes, core_header ? 20 : 22, core_header ? 2 : 4);
+    if (!core_header && (height & 0x80000000u) != 0) height = ~height + 1;  // negative: stored top-down
+    if (!core_header && (width & 0x80000000u) != 0) throw ParseError(path, 0, "BMP with a negative width");
+    check_image_cells(path, 0, width, height, limits);
+    return;
+  }
+  throw ParseError(path, 0, "not a PGM, PNG or BMP image (the map image formats whose size is checked before decoding)");
+}
+
 // ---------------------------------------------------------------- OpenCV
 
 template <class Sample>
@@ -111,11 +156,14 @@ void copy_samples(const cv::Mat& mat, MapImage& image) {
   }
 }
 
-MapImage read_with_opencv(const std::string& path) {
+MapImage read_with_opencv(std::string_view bytes, const std::string& path, const ResourceLimits& limits) {
+  check_header_size(bytes, path, limits);
   cv::Mat mat;
   try {
     // UNCHANGED keeps the alpha channel and 16-bit depth, which map_server's semantics need.
-    mat = cv::imread(path, cv::IMREAD_UNCHANGED);
+    // imdecode only reads the buffer, the mapped file.
+    const cv::Mat encoded(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
+    mat = cv::imdecode(encoded, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     throw ParseError(path, 0, std::string("cannot decode the image: ") + e.what());
   }
@@ -143,7 +191,7 @@ MapImage read_with_opencv(const std::string& path) {
 
 // ---------------------------------------------------------------- PGM
 
-MapImage parse_pgm(std::string_view bytes, const std::string& file) {
+MapImage parse_pgm(std::string_view bytes, const std::string& file, const ResourceLimits& limits) {
   if (bytes.size() < 2 || bytes[0] != 'P' || (bytes[1] != '5' && bytes[1] != '2')) {
     throw ParseError(file, 1, "not a PGM: expected magic P5 (binary) or P2 (plain), got '" + token_at(bytes, 0) + "'");
   }
@@ -162,6 +210,7 @@ MapImage parse_pgm(std::string_view bytes, const std::string& file) {
     throw ParseError(file, size_line, "width and height must be > 0 (got " + std::to_string(width) + " x " +
                                              std::to_string(height) + ")");
   }
+  check_image_cells(file, size_line, width, height, limits);
   if (maxval == 0) throw ParseError(file, reader.line_, "maxval must be in [1, 255] (got 0)");
   if (maxval > 255) {
     throw ParseError(file, reader.line_, "16-bit PGM (maxval " + std::to_string(maxval) + ") is not supported: maxval must be <= 255");
@@ -213,22 +262,19 @@ MapImage parse_pgm(std::string_view bytes, const std::string& file) {
   return image;
 }
 
-MapImage read_pgm(const std::string& path) {
-  const MappedFile file(path);
-  return parse_pgm(file.bytes(), path);
+MapImage read_pgm(const std::string& path, const ResourceLimits& limits) {
+  const MappedFile file(path, limits);
+  return parse_pgm(file.bytes(), path, limits);
 }
 
-MapImage read_map_image(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(path, 0, "cannot open the image");
-  char magic[2] = {0, 0};
-  in.read(magic, 2);
-  in.close();
+MapImage read_map_image(const std::string& path, const ResourceLimits& limits) {
+  const MappedFile file(path, limits);
+  const std::string_view bytes = file.bytes();
   std::string extension = fs::path(path).extension().string();
   for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  const bool pgm_magic = magic[0] == 'P' && (magic[1] == '2' || magic[1] == '5');
-  if (pgm_magic || extension == ".pgm") return read_pgm(path);
-  return read_with_opencv(path);
+  const bool pgm_magic = bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '2' || bytes[1] == '5');
+  if (pgm_magic || extension == ".pgm") return parse_pgm(bytes, path, limits);
+  return read_with_opencv(bytes, path, limits);
 }
 
 }  // namespace semmap

@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 
+#include "semmap/core/bounded_file.hpp"
 #include "semmap/core/io_error.hpp"
 #include "semmap/core/mapped_file.hpp"
 
@@ -234,7 +235,7 @@ MapMetadata parse_map_metadata(const std::string& text, const std::string& file)
   return md;
 }
 
-OccupancyGrid parse_map_server_yaml(const std::string& text, const std::string& yaml_path) {
+OccupancyGrid parse_map_server_yaml(const std::string& text, const std::string& yaml_path, const ResourceLimits& limits) {
   const MapMetadata md = parse_map_metadata(text, yaml_path);
   std::error_code error;
   const fs::file_status status = fs::status(md.image_path, error);
@@ -244,15 +245,11 @@ OccupancyGrid parse_map_server_yaml(const std::string& text, const std::string& 
   if (!fs::is_regular_file(status)) {
     throw ParseError(yaml_path, md.image_line, "image '" + md.image_path + "' is not a regular file");
   }
-  return to_occupancy_grid(read_map_image(md.image_path), md);
+  return to_occupancy_grid(read_map_image(md.image_path, limits), md);
 }
 
-OccupancyGrid read_map_server_yaml(const std::string& yaml_path) {
-  std::ifstream in(yaml_path);
-  if (!in) throw ParseError(yaml_path, 0, "cannot open the file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_map_server_yaml(text.str(), yaml_path);
+OccupancyGrid read_map_server_yaml(const std::string& yaml_path, const ResourceLimits& limits) {
+  return parse_map_server_yaml(read_bounded_file(yaml_path, limits), yaml_path, limits);
 }
 
 // ---------------------------------------------------------------- writer

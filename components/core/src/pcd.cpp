@@ -9,6 +9,7 @@
 #include <sstream>
 #include <vector>
 
+#include "semmap/core/bounded_file.hpp"
 #include "semmap/core/io_error.hpp"
 #include "semmap/core/lzf.hpp"
 #include "semmap/core/mapped_file.hpp"
@@ -62,6 +63,7 @@ Header parse_header(std::string_view bytes, const std::string& file) {
   std::size_t line_no = 0;
   std::vector<std::size_t> sizes, counts;
   std::vector<char> types;
+  std::size_t size_line = 0, type_line = 0;
   while (pos < bytes.size()) {
     std::size_t eol = bytes.find('\n', pos);
     if (eol == std::string::npos) eol = bytes.size();
@@ -78,6 +80,7 @@ Header parse_header(std::string_view bytes, const std::string& file) {
       h.fields.clear();
       for (std::size_t i = 1; i < words.size(); ++i) h.fields.push_back(Field{words[i]});
     } else if (key == "SIZE") {
+      size_line = line_no;
       for (std::size_t i = 1; i < words.size(); ++i) {
         std::size_t s = parse_count(words[i], file, line_no, "SIZE");
         if (s != 1 && s != 2 && s != 4 && s != 8) {
@@ -86,6 +89,7 @@ Header parse_header(std::string_view bytes, const std::string& file) {
         sizes.push_back(s);
       }
     } else if (key == "TYPE") {
+      type_line = line_no;
       for (std::size_t i = 1; i < words.size(); ++i) {
         if (words[i] != "F" && words[i] != "I" && words[i] != "U") {
           throw ParseError(file, line_no, "TYPE must be F, I or U, got " + words[i]);
@@ -143,6 +147,11 @@ Header parse_header(std::string_view bytes, const std::string& file) {
     h.fields[i].count = counts.empty() ? 1 : counts[i];
     h.fields[i].offset = offset;
     offset += h.fields[i].size * h.fields[i].count;
+    // A 1- or 2-byte float (half precision) is not a PCL type: every value would read as NaN.
+    if (h.fields[i].type == 'F' && h.fields[i].size != 4 && h.fields[i].size != 8) {
+      throw ParseError(file, std::max(size_line, type_line), "field " + h.fields[i].name + ": TYPE F needs SIZE 4 or 8, got " +
+                                                                std::to_string(h.fields[i].size));
+    }
   }
   h.record_size = offset;
   if (h.width > 0 && h.height > std::numeric_limits<std::size_t>::max() / h.width) {
@@ -185,9 +194,12 @@ double read_value(const unsigned char* p, const Field& f) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+// The most LZF output one input byte can give: a 3-byte back reference copies up to 264 bytes.
+constexpr std::uint64_t kLzfMaxExpansion = 88;
+
 }  // namespace
 
-PointCloud parse_pcd(std::string_view bytes, const std::string& file) {
+PointCloud parse_pcd(std::string_view bytes, const std::string& file, const ResourceLimits& limits) {
   Header h = parse_header(bytes, file);
   const int ix = find_field(h, "x"), iy = find_field(h, "y"), iz = find_field(h, "z");
   if (ix < 0 || iy < 0 || iz < 0) throw ParseError(file, 0, "the fields x, y and z are required");
@@ -198,9 +210,14 @@ PointCloud parse_pcd(std::string_view bytes, const std::string& file) {
 
   PointCloud cloud;
   cloud.sensor_origin = Eigen::Vector3d(h.viewpoint[0], h.viewpoint[1], h.viewpoint[2]);
-  // Guard the allocation against a header that claims more points than the file can hold.
+  // Guard the allocation against a header that claims more points than the limit or the file can
+  // hold: an ascii point needs at least a digit and a newline (+1: the last needs no newline; a
+  // short file then gets the reader's own message with the line), a binary one its record.
   const std::size_t available = bytes.size() - std::min(bytes.size(), h.data_offset);
-  if (h.data != "ascii" && h.data != "binary_compressed" && h.points > available / std::max<std::size_t>(1, h.record_size)) {
+  std::size_t values_per_record = 0;
+  for (const Field& f : h.fields) values_per_record += f.count;
+  check_claimed_count(file, 0, "points", h.points, limits.max_cloud_points, h.data == "ascii" ? 2 : 0, available + 1);
+  if (h.data == "binary" && h.points > available / std::max<std::size_t>(1, h.record_size)) {
     throw ParseError(file, 0, "truncated: header says " + std::to_string(h.points) + " points of " +
                                   std::to_string(h.record_size) + " bytes, the file holds " +
                                   std::to_string(available) + " bytes of data");
@@ -209,8 +226,6 @@ PointCloud parse_pcd(std::string_view bytes, const std::string& file) {
   if (h.data == "ascii") {
     std::size_t pos = h.data_offset;
     std::size_t line_no = static_cast<std::size_t>(std::count(bytes.begin(), bytes.begin() + static_cast<long>(h.data_offset), '\n'));
-    std::size_t values_per_record = 0;
-    for (const Field& f : h.fields) values_per_record += f.count;
     cloud.points.reserve(std::min<std::size_t>(h.points, available / 2 + 1));
     while (cloud.points.size() < h.points) {
       if (pos >= bytes.size()) {
@@ -255,9 +270,23 @@ PointCloud parse_pcd(std::string_view bytes, const std::string& file) {
       throw ParseError(file, 0, "truncated: compressed block of " + std::to_string(compressed_size) +
                                     " bytes, the file holds " + std::to_string(available - 8));
     }
-    if (raw_size != h.points * h.record_size) {
+    if (h.points > std::numeric_limits<std::uint64_t>::max() / h.record_size) {
+      throw ParseError(file, 0, "binary_compressed: POINTS x record size overflows");
+    }
+    const std::uint64_t expected = static_cast<std::uint64_t>(h.points) * h.record_size;
+    if (raw_size != expected) {
       throw ParseError(file, 0, "binary_compressed: uncompressed size " + std::to_string(raw_size) +
-                                    " differs from POINTS x record size " + std::to_string(h.points * h.record_size));
+                                    " differs from POINTS x record size " + std::to_string(expected));
+    }
+    if (raw_size > limits.max_decompressed_bytes) {
+      throw ParseError(file, 0, "binary_compressed: uncompressed size " + std::to_string(raw_size) +
+                                    " bytes is more than the limit max_decompressed_bytes = " +
+                                    std::to_string(limits.max_decompressed_bytes));
+    }
+    if (raw_size > kLzfMaxExpansion * compressed_size) {
+      throw ParseError(file, 0, "binary_compressed: " + std::to_string(compressed_size) + " compressed bytes cannot hold " +
+                                    std::to_string(raw_size) + " bytes (LZF expands at most " +
+                                    std::to_string(kLzfMaxExpansion) + "x)");
     }
     decompressed.resize(raw_size);
     if (raw_size > 0 && lzf_decompress(data + 8, compressed_size, decompressed.data(), raw_size) != raw_size) {
@@ -295,9 +324,9 @@ PointCloud parse_pcd(std::string_view bytes, const std::string& file) {
   return cloud;
 }
 
-PointCloud read_pcd(const std::string& path) {
-  const MappedFile file(path);
-  return parse_pcd(file.bytes(), path);
+PointCloud read_pcd(const std::string& path, const ResourceLimits& limits) {
+  const MappedFile file(path, limits);
+  return parse_pcd(file.bytes(), path, limits);
 }
 
 void write_pcd(const std::string& path, const PointCloud& cloud) {

@@ -8,6 +8,7 @@
 #include <system_error>
 #include <utility>
 
+#include "semmap/core/bounded_file.hpp"
 #include "semmap/core/io_error.hpp"
 #include "semmap/core/text_fields.hpp"
 
@@ -49,12 +50,12 @@ void append_number(std::string& out, double value) {
   out.append(buffer, ec == std::errc() ? ptr : buffer);
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(path, 0, "cannot open the file");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw ParseError(path, 0, "read error");
-  return text;
+void check_row_limit(const std::vector<PersonObservation>& observations, const ResourceLimits& limits,
+                     const std::string& file, std::size_t line_no) {
+  if (observations.size() >= limits.max_elements) {
+    throw ParseError(file, line_no, "more than the limit max_elements = " + std::to_string(limits.max_elements) +
+                                        " observations");
+  }
 }
 
 constexpr const char* kThorColumns[6] = {"t", "id", "x", "y", "speed", "heading"};
@@ -62,7 +63,8 @@ constexpr const char* kThorHeader = "t,id,x,y,speed,heading";
 
 }  // namespace
 
-std::vector<PersonObservation> parse_thor_csv(const std::string& text, const std::string& file) {
+std::vector<PersonObservation> parse_thor_csv(const std::string& text, const std::string& file,
+                                              const ResourceLimits& limits) {
   std::vector<PersonObservation> observations;
   bool first = true;
   std::vector<std::string_view> fields;
@@ -95,6 +97,7 @@ std::vector<PersonObservation> parse_thor_csv(const std::string& text, const std
         throw ParseError(file, line_no, std::string(kThorColumns[i]) + " is not a finite number: " + quoted(fields[i]));
       }
     }
+    check_row_limit(observations, limits, file, line_no);
     PersonObservation o;
     if (!parse_integer(fields[1], o.person_id)) throw ParseError(file, line_no, "id is not an integer: " + quoted(fields[1]));
     if (v[4] < 0.0) throw ParseError(file, line_no, "speed is negative: " + quoted(fields[4]));
@@ -108,7 +111,9 @@ std::vector<PersonObservation> parse_thor_csv(const std::string& text, const std
   return observations;
 }
 
-std::vector<PersonObservation> read_thor_csv(const std::string& path) { return parse_thor_csv(read_text(path), path); }
+std::vector<PersonObservation> read_thor_csv(const std::string& path, const ResourceLimits& limits) {
+  return parse_thor_csv(read_bounded_file(path, limits), path, limits);
+}
 
 void write_thor_csv(const std::string& path, const std::vector<PersonObservation>& observations) {
   std::string out = std::string(kThorHeader) + "\n";
@@ -135,7 +140,8 @@ void write_thor_csv(const std::string& path, const std::vector<PersonObservation
   if (!file) throw std::runtime_error(path + ": write failed");
 }
 
-std::vector<PersonObservation> parse_eth_obsmat(const std::string& text, const std::string& file, double video_fps) {
+std::vector<PersonObservation> parse_eth_obsmat(const std::string& text, const std::string& file, double video_fps,
+                                                const ResourceLimits& limits) {
   if (!std::isfinite(video_fps) || video_fps <= 0.0) {
     throw std::invalid_argument("parse_eth_obsmat: video_fps must be positive and finite, got " +
                                 std::to_string(video_fps));
@@ -167,6 +173,7 @@ std::vector<PersonObservation> parse_eth_obsmat(const std::string& text, const s
     if (std::abs(v[1]) > kMaxExactInteger || std::floor(v[1]) != v[1]) {
       throw ParseError(file, line_no, "id is not an integer: " + quoted(words[1]));
     }
+    check_row_limit(observations, limits, file, line_no);
     PersonObservation o;
     o.stamp_s = v[0] / video_fps;
     o.person_id = static_cast<std::int64_t>(v[1]);
@@ -182,8 +189,8 @@ std::vector<PersonObservation> parse_eth_obsmat(const std::string& text, const s
   return observations;
 }
 
-std::vector<PersonObservation> read_eth_obsmat(const std::string& path, double video_fps) {
-  return parse_eth_obsmat(read_text(path), path, video_fps);
+std::vector<PersonObservation> read_eth_obsmat(const std::string& path, double video_fps, const ResourceLimits& limits) {
+  return parse_eth_obsmat(read_bounded_file(path, limits), path, video_fps, limits);
 }
 
 }  // namespace semmap

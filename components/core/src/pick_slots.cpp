@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "semmap/core/bounded_file.hpp"
 #include "semmap/core/geojson.hpp"
 #include "semmap/core/io_error.hpp"
 
@@ -73,7 +74,8 @@ std::string pick_slots_json(const std::vector<PickSlot>& slots) {
   return j.dump(1);
 }
 
-std::vector<PickSlot> parse_pick_slots(const std::string& text, const std::string& name_for_errors) {
+std::vector<PickSlot> parse_pick_slots(const std::string& text, const std::string& name_for_errors,
+                                       const ResourceLimits& limits) {
   const std::string& file = name_for_errors;
   Json root;
   try {
@@ -89,6 +91,10 @@ std::vector<PickSlot> parse_pick_slots(const std::string& text, const std::strin
   const Json& list = member(root, "pick_slots", file, "pick_slots");
   if (!list.is_array()) throw ParseError(file, 0, "pick_slots: must be an array (got " + list.dump() + ")");
 
+  if (list.size() > limits.max_elements) {
+    throw ParseError(file, 0, "pick_slots: " + std::to_string(list.size()) + " slots, more than the limit max_elements = " +
+                                  std::to_string(limits.max_elements));
+  }
   std::vector<PickSlot> slots;
   slots.reserve(list.size());
   std::set<std::string> ids;
@@ -114,13 +120,8 @@ std::vector<PickSlot> parse_pick_slots(const std::string& text, const std::strin
   return slots;
 }
 
-std::vector<PickSlot> read_pick_slots(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(path, 0, "cannot open for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ParseError(path, 0, "read error");
-  return parse_pick_slots(text.str(), path);
+std::vector<PickSlot> read_pick_slots(const std::string& path, const ResourceLimits& limits) {
+  return parse_pick_slots(read_bounded_file(path, limits), path, limits);
 }
 
 std::vector<Eigen::Vector2d> pick_slot_footprint_m(const PickSlot& slot) {

@@ -1,5 +1,6 @@
 #include "semmap/core/ply.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -9,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include "semmap/core/bounded_file.hpp"
 #include "semmap/core/io_error.hpp"
 #include "semmap/core/mapped_file.hpp"
 
@@ -29,6 +31,7 @@ struct Property {
 struct Element {
   std::string name;
   std::size_t count = 0;
+  std::size_t line = 0;  // of its header line
   std::vector<Property> properties;
 };
 
@@ -83,9 +86,19 @@ bool is_intensity(const std::string& name) {
   return name == "intensity" || name == "scalar_intensity" || name == "reflectance" || name == "scalar_Intensity";
 }
 
+// The fewest bytes one row of the element can take: ascii, a digit and a newline (an empty line
+// for no properties; a short file then gets the reader's own message with the line); binary, the
+// fixed-size values and the list counts.
+std::size_t min_row_bytes(const Element& e, bool ascii) {
+  if (ascii) return e.properties.empty() ? 1 : 2;
+  std::size_t bytes = 0;
+  for (const Property& p : e.properties) bytes += static_cast<std::size_t>(p.is_list ? p.count_size : p.size);
+  return bytes;
+}
+
 }  // namespace
 
-PointCloud parse_ply(std::string_view bytes, const std::string& file) {
+PointCloud parse_ply(std::string_view bytes, const std::string& file, const ResourceLimits& limits) {
   std::size_t pos = 0, line_no = 0;
   auto next_line = [&]() -> std::string_view {
     const std::size_t eol = bytes.find('\n', pos);
@@ -113,6 +126,7 @@ PointCloud parse_ply(std::string_view bytes, const std::string& file) {
       if (w.size() != 3) throw ParseError(file, line_no, "element line must be 'element <name> <count>'");
       Element e;
       e.name = w[1];
+      e.line = line_no;
       std::size_t used = 0;
       try {
         if (w[2].empty() || w[2][0] == '-') throw std::invalid_argument("negative");
@@ -177,6 +191,14 @@ PointCloud parse_ply(std::string_view bytes, const std::string& file) {
       cloud.points.reserve(std::min<std::size_t>(e.count, bytes.size()));
       if (ii >= 0) cloud.intensity.reserve(std::min<std::size_t>(e.count, bytes.size()));
     }
+    // Checked against the limit and the bytes left before the loop: a 200-byte file must not
+    // claim 2^62 rows. (+1: the last ascii row needs no newline.)
+    const bool ascii = format == Format::kAscii;
+    const std::size_t row_bytes = min_row_bytes(e, ascii);
+    check_claimed_count(file, e.line, ("rows of element " + e.name).c_str(), e.count,
+                        is_vertex ? limits.max_cloud_points : limits.max_elements, row_bytes,
+                        bytes.size() - pos + (ascii ? 1 : 0));
+    if (row_bytes == 0) continue;  // binary rows of no properties: nothing to read
     std::vector<double> values(e.properties.size());
     for (std::size_t n = 0; n < e.count; ++n) {
       if (format == Format::kAscii) {
@@ -239,9 +261,9 @@ PointCloud parse_ply(std::string_view bytes, const std::string& file) {
   throw ParseError(file, 0, "no vertex element");
 }
 
-PointCloud read_ply(const std::string& path) {
-  const MappedFile file(path);
-  return parse_ply(file.bytes(), path);
+PointCloud read_ply(const std::string& path, const ResourceLimits& limits) {
+  const MappedFile file(path, limits);
+  return parse_ply(file.bytes(), path, limits);
 }
 
 void write_ply(const std::string& path, const PointCloud& cloud) {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "semmap/core/bounded_file.hpp"
 #include "semmap/core/io_error.hpp"
 
 namespace semmap {
@@ -44,7 +45,7 @@ bool parse_stamp_ns(const std::string& text, std::int64_t& stamp_ns) {
 
 }  // namespace
 
-Trajectory parse_tum(const std::string& text, const std::string& file) {
+Trajectory parse_tum(const std::string& text, const std::string& file, const ResourceLimits& limits) {
   Trajectory trajectory;
   std::istringstream in(text);
   std::size_t line_no = 0;
@@ -70,6 +71,9 @@ Trajectory parse_tum(const std::string& text, const std::string& file) {
     if (std::abs(q.norm() - 1.0) > 1e-3) {
       throw ParseError(file, line_no, "quaternion is not of unit length (|q| = " + std::to_string(q.norm()) + ")");
     }
+    if (trajectory.size() >= limits.max_elements) {
+      throw ParseError(file, line_no, "more than the limit max_elements = " + std::to_string(limits.max_elements) + " poses");
+    }
     PoseStamped pose;
     if (!parse_stamp_ns(fields[0], pose.stamp_ns)) {
       throw ParseError(file, line_no, "timestamp is not a number of seconds: '" + fields[0] + "'");
@@ -80,12 +84,8 @@ Trajectory parse_tum(const std::string& text, const std::string& file) {
   return trajectory;
 }
 
-Trajectory read_tum(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ParseError(path, 0, "cannot open the file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_tum(text.str(), path);
+Trajectory read_tum(const std::string& path, const ResourceLimits& limits) {
+  return parse_tum(read_bounded_file(path, limits), path, limits);
 }
 
 std::string tum_line(const PoseStamped& pose) {

@@ -324,7 +324,7 @@ TEST(Carmen, CorruptOrTruncatedGzipIsAParseErrorNamingTheFile) {
     read_carmen(temp_path("does_not_exist.log"));
     ADD_FAILURE() << "no error";
   } catch (const ParseError& e) {
-    EXPECT_EQ(e.reason(), "cannot open the file");
+    EXPECT_EQ(e.reason(), "cannot open the file: No such file or directory");
   }
 }
 

@@ -259,7 +259,7 @@ TEST(G2o, RejectsBadLinesWithFileAndLine) {
     read_g2o("/nonexistent/semmap.g2o");
     ADD_FAILURE() << "no error";
   } catch (const ParseError& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/semmap.g2o: cannot open the file");
+    EXPECT_STREQ(e.what(), "/nonexistent/semmap.g2o: cannot open the file: No such file or directory");
   }
 }
 

@@ -208,7 +208,9 @@ TEST(Pgm, RejectsTruncatedPixelData) {
   EXPECT_EQ(error("P5\n3 2\n255"), "short.pgm:3: truncated: no pixel data after the header");
   // A header claiming a huge image is rejected before anything is allocated.
   EXPECT_EQ(error("P5\n1048576 1048576\n255\n\x01"),
-            "short.pgm: truncated pixel data: expected 1099511627776 bytes (1048576 x 1048576), found 1");
+            "short.pgm:2: the image is 1048576 x 1048576 = 1099511627776 cells, more than the limit max_grid_cells = "
+            "100000000");
+  EXPECT_EQ(error("P5\n2000 2000\n255\n\x01"), "short.pgm: truncated pixel data: expected 4000000 bytes (2000 x 2000), found 1");
   EXPECT_EQ(error("P2\n2 2\n255\n1 2 3\n"), "short.pgm:5: truncated pixel data: 3 of 4 values");
   EXPECT_EQ(error("P2\n100 100\n255\n1 2 3\n"),
             "short.pgm:3: truncated pixel data: 10000 values cannot fit in the remaining 7 bytes");
@@ -335,11 +337,15 @@ TEST(MapYaml, MissingOrUnreadableImageNamesThePath) {
   EXPECT_EQ(parse_error([&] { parse_map_server_yaml(kValidYaml, yaml); }),
             image + ": truncated pixel data: expected 4 bytes (2 x 2), found 1");
   const std::string png = (dir / "broken.png").string();
-  write_file(png, std::string("\x89PNG\r\n\x1a\n", 8) + "not really");
+  // A 2 x 2 IHDR (so the size check passes), then no valid chunk.
+  write_file(png, std::string("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\0\x02\0\0\0\x02\x08\0\0\0\0", 29) + "not really");
   EXPECT_EQ(parse_error([&] { parse_map_server_yaml(yaml_with("image", "image: broken.png"), yaml); }),
             png + ": cannot decode the image (damaged, or not a format OpenCV reads)");
+  write_file(png, std::string("\x89PNG\r\n\x1a\n", 8) + "not really");
+  EXPECT_EQ(parse_error([&] { parse_map_server_yaml(yaml_with("image", "image: broken.png"), yaml); }),
+            png + ": PNG without an IHDR header chunk");
   EXPECT_EQ(parse_error([&] { read_map_server_yaml((dir / "absent.yaml").string()); }),
-            (dir / "absent.yaml").string() + ": cannot open the file");
+            (dir / "absent.yaml").string() + ": cannot open the file: No such file or directory");
 }
 
 TEST(MapYaml, ImagePathIsRelativeToTheYamlFolder) {

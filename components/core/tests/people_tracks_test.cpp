@@ -112,7 +112,7 @@ TEST(ThorCsv, RejectsBadLinesWithFileLineAndReason) {
   // A header is allowed once, first.
   EXPECT_EQ(thor_error("1,2,3,4,5,6\nt,id,x,y,speed,heading\n"), "p.txt:2: t is not a finite number: 't'");
   EXPECT_EQ(error_of([](const std::string&, const std::string&) { read_thor_csv(temp_path("absent.csv")); }, ""),
-            temp_path("absent.csv") + ": cannot open the file");
+            temp_path("absent.csv") + ": cannot open the file: No such file or directory");
 }
 
 TEST(ThorCsv, WriteThenReadIsExact) {

@@ -153,7 +153,7 @@ TEST(PickSlots, StrictReadingNamesTheFileTheSlotAndTheKey) {
     read_pick_slots("/nonexistent/slots.json");
     ADD_FAILURE() << "no error";
   } catch (const ParseError& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/slots.json: cannot open for reading");
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/slots.json: cannot open the file: No such file or directory");
   }
 }
 

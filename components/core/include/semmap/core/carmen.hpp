@@ -19,6 +19,8 @@
 
 #include <Eigen/Core>
 
+#include "semmap/core/resource_limits.hpp"
+
 namespace semmap {
 
 struct LaserScan2D {
@@ -58,12 +60,16 @@ inline constexpr std::size_t kCarmenMaxReadings = 10000;
 
 // Throws ParseError with file and line for a FLASER or ODOM line with the wrong number of fields, a
 // count outside [kCarmenMinReadings, kCarmenMaxReadings], a value that is not a finite number, or a
-// negative range. Lines of other kinds are not checked.
-CarmenLog parse_carmen(const std::string& text, const std::string& name_for_errors);
+// negative range, or more FLASER and ODOM messages than limits.max_elements. Lines of other kinds
+// are not checked.
+CarmenLog parse_carmen(const std::string& text, const std::string& name_for_errors,
+                       const ResourceLimits& limits = default_resource_limits());
 
-// Plain text, or gzip (recognised by its magic bytes, not the file name). A corrupt or truncated
-// gzip stream, or one inflating to more than 1 GiB, is a ParseError naming the file (line 0).
-CarmenLog read_carmen(const std::string& path);
+// Plain text, or gzip (recognised by its magic bytes, not the file name), parsed as it inflates so
+// that the text is never held whole. A corrupt or truncated gzip stream, or one inflating to more
+// than limits.max_decompressed_bytes, is a ParseError naming the file (line 0), as is a file that
+// is not regular or is larger than limits.max_file_bytes.
+CarmenLog read_carmen(const std::string& path, const ResourceLimits& limits = default_resource_limits());
 
 // Plain text: FLASER and ODOM lines, each list in its own order, interleaved by stamp as a merge
 // of two sorted lists would (odometry first on equal stamps), so read_carmen gives both lists back

@@ -13,6 +13,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "semmap/core/resource_limits.hpp"
+
 namespace semmap {
 
 struct PoseGraph {
@@ -50,15 +52,21 @@ struct PoseGraph {
 // that is not a non-negative integer, a value that is not a finite number, a duplicate vertex id,
 // an edge from a vertex to itself, a quaternion off unit length by more than 1e-3 (accepted ones
 // are normalised), an information matrix that is not positive semi-definite, a FIX of an id no
-// vertex or edge names, 2D and 3D elements in one file, or a file with no vertex or edge at all.
-PoseGraph parse_g2o(const std::string& text, const std::string& name_for_errors);
-PoseGraph read_g2o(const std::string& path);
+// vertex or edge names, 2D and 3D elements in one file, or a file with no vertex or edge at all;
+// an information entry of magnitude above kG2oMaxInformation (its products overflow a double:
+// an optimiser would write inf poses); more vertices and edges than limits.max_elements. read_g2o
+// also refuses a file that is not regular or is larger than limits.max_file_bytes.
+inline constexpr double kG2oMaxInformation = 1e150;
+PoseGraph parse_g2o(const std::string& text, const std::string& name_for_errors,
+                    const ResourceLimits& limits = default_resource_limits());
+PoseGraph read_g2o(const std::string& path, const ResourceLimits& limits = default_resource_limits());
 
 // Writes the same kind it is given, at full precision (%.17g), so reading it back reproduces the
 // graph. Vertices without an estimate get no VERTEX line (as they were read). Throws
 // std::invalid_argument for a graph the format cannot hold (no elements, a 2D graph with a
 // non-planar pose, an information matrix of the wrong size, a vertex without estimate that no edge
-// names) and std::runtime_error when the file cannot be written.
+// names, a number that is not finite: the reader would refuse it) and std::runtime_error when the
+// file cannot be written.
 void write_g2o(const std::string& path, const PoseGraph& graph);
 
 }  // namespace semmap

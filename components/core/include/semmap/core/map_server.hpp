@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "semmap/core/occupancy_grid.hpp"
+#include "semmap/core/resource_limits.hpp"
 
 namespace semmap {
 
@@ -60,19 +61,24 @@ struct MapImage {
 MapMetadata parse_map_metadata(const std::string& yaml_text, const std::string& yaml_path);
 
 // Reads the YAML and its image. Besides the metadata errors, throws ParseError naming the image
-// path when the image is missing or cannot be decoded (and PGM errors, see parse_pgm).
-OccupancyGrid read_map_server_yaml(const std::string& yaml_path);
-OccupancyGrid parse_map_server_yaml(const std::string& yaml_text, const std::string& yaml_path);
+// path when the image is missing or cannot be decoded (and PGM errors, see parse_pgm), and a
+// YAML or image that is not a regular file or is larger than limits.max_file_bytes.
+OccupancyGrid read_map_server_yaml(const std::string& yaml_path, const ResourceLimits& limits = default_resource_limits());
+OccupancyGrid parse_map_server_yaml(const std::string& yaml_text, const std::string& yaml_path,
+                                    const ResourceLimits& limits = default_resource_limits());
 
 // PGM (binary P5 and plain P2, maxval 1..255), read by semmap itself. Throws ParseError naming the
 // file and the header line for a bad header, a value above maxval, or truncated pixel data.
-// Bytes after the raster (Netpbm allows further images) are ignored.
-MapImage read_pgm(const std::string& path);
-MapImage parse_pgm(std::string_view bytes, const std::string& name_for_errors);
+// Bytes after the raster (Netpbm allows further images) are ignored. More than
+// limits.max_grid_cells pixels is refused from the header, before anything is allocated.
+MapImage read_pgm(const std::string& path, const ResourceLimits& limits = default_resource_limits());
+MapImage parse_pgm(std::string_view bytes, const std::string& name_for_errors,
+                   const ResourceLimits& limits = default_resource_limits());
 
-// A PGM (by its magic "P2"/"P5" or a .pgm name) through parse_pgm, anything else through
-// OpenCV (PNG, BMP, ...; 8 or 16 bit). Throws ParseError naming the path when unreadable.
-MapImage read_map_image(const std::string& path);
+// A PGM (by its magic "P2"/"P5" or a .pgm name) through parse_pgm, a PNG or BMP through OpenCV
+// (8 or 16 bit) once its header's width x height is checked against limits.max_grid_cells; any
+// other format is refused. Throws ParseError naming the path when unreadable.
+MapImage read_map_image(const std::string& path, const ResourceLimits& limits = default_resource_limits());
 
 // The cells the image means under the metadata's thresholds, negate and mode; the grid takes
 // the metadata's resolution and origin. Throws std::invalid_argument when the image's sample

@@ -6,12 +6,15 @@
 #include <string>
 #include <string_view>
 
+#include "semmap/core/resource_limits.hpp"
+
 namespace semmap {
 
 class MappedFile {
  public:
-  // Throws ParseError naming the file when it cannot be opened or mapped.
-  explicit MappedFile(const std::string& path);
+  // Throws ParseError naming the file when it cannot be opened or mapped, is not a regular file
+  // (a fifo, device or folder), or is larger than limits.max_file_bytes.
+  explicit MappedFile(const std::string& path, const ResourceLimits& limits = default_resource_limits());
   ~MappedFile();
   MappedFile(const MappedFile&) = delete;
   MappedFile& operator=(const MappedFile&) = delete;

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "semmap/core/resource_limits.hpp"
+
 namespace semmap {
 
 struct PersonObservation {
@@ -23,9 +25,11 @@ struct PersonObservation {
 
 // Throws ParseError with file and line for a line without exactly 6 comma-separated values, a value
 // that is not a finite number, an id that is not an integer, a negative speed, or a header that is
-// not "t,id,x,y,speed,heading". Blank lines are skipped; file order is kept.
-std::vector<PersonObservation> read_thor_csv(const std::string& path);
-std::vector<PersonObservation> parse_thor_csv(const std::string& text, const std::string& name_for_errors);
+// not "t,id,x,y,speed,heading", more rows than limits.max_elements (and, reading, a file that is
+// not regular or is larger than limits.max_file_bytes). Blank lines are skipped; file order is kept.
+std::vector<PersonObservation> read_thor_csv(const std::string& path, const ResourceLimits& limits = default_resource_limits());
+std::vector<PersonObservation> parse_thor_csv(const std::string& text, const std::string& name_for_errors,
+                                              const ResourceLimits& limits = default_resource_limits());
 
 // Writes the header line, then numbers that read back exactly. Throws std::invalid_argument for a
 // non-finite value or a negative speed, std::runtime_error when the file cannot be written.
@@ -40,9 +44,11 @@ inline constexpr double kEthSeqEthVideoFps = 15.0;
 // stamp_s = frame / video_fps, x_m = x, y_m = y, speed_mps = hypot(vx, vy),
 // heading_rad = atan2(vy, vx). Throws ParseError with file and line for a line without exactly 8
 // values, a value that is not a finite number, or a frame or id that is not an integer (frames
-// also >= 0); std::invalid_argument when video_fps is not positive and finite.
-std::vector<PersonObservation> read_eth_obsmat(const std::string& path, double video_fps = kEthSeqEthVideoFps);
+// also >= 0), the limits as for THÖR; std::invalid_argument when video_fps is not positive and finite.
+std::vector<PersonObservation> read_eth_obsmat(const std::string& path, double video_fps = kEthSeqEthVideoFps,
+                                               const ResourceLimits& limits = default_resource_limits());
 std::vector<PersonObservation> parse_eth_obsmat(const std::string& text, const std::string& name_for_errors,
-                                                double video_fps = kEthSeqEthVideoFps);
+                                                double video_fps = kEthSeqEthVideoFps,
+                                                const ResourceLimits& limits = default_resource_limits());
 
 }  // namespace semmap

@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "semmap/core/resource_limits.hpp"
+
 namespace semmap {
 
 struct PickSlot {
@@ -32,8 +34,10 @@ std::string pick_slots_json(const std::vector<PickSlot>& slots);
 // Strict reading: throws ParseError naming the file, and the slot index and key, for malformed
 // JSON, a missing key, a value of the wrong type, a non-finite number, an extent that is not > 0,
 // a frame other than "map", or a duplicate id. Keys it does not know are ignored (room to grow).
-std::vector<PickSlot> parse_pick_slots(const std::string& text, const std::string& name_for_errors);
-std::vector<PickSlot> read_pick_slots(const std::string& path);  // ParseError when it cannot be read
+std::vector<PickSlot> parse_pick_slots(const std::string& text, const std::string& name_for_errors,
+                                       const ResourceLimits& limits = default_resource_limits());
+// ParseError when it cannot be read, is not a regular file or is larger than limits.max_file_bytes.
+std::vector<PickSlot> read_pick_slots(const std::string& path, const ResourceLimits& limits = default_resource_limits());
 
 // The slot's footprint in the map frame: along_m along yaw, depth_m across, counter-clockwise.
 std::vector<Eigen::Vector2d> pick_slot_footprint_m(const PickSlot& slot);
