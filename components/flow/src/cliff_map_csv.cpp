@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "semmap/core/text_fields.hpp"
+#include "semmap/core/bounded_file.hpp"
 #include "semmap/core/io_error.hpp"
 #include "semmap/flow/cliff_map.hpp"
 
@@ -147,12 +148,8 @@ CliffMap parse_cliff_csv(const std::string& text, const std::string& file) {
   return map;
 }
 
-CliffMap read_cliff_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(path, 0, "cannot open the file");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw ParseError(path, 0, "read error");
-  return parse_cliff_csv(text, path);
+CliffMap read_cliff_csv(const std::string& path, const ResourceLimits& limits) {
+  return parse_cliff_csv(read_bounded_file(path, limits), path);
 }
 
 std::string format_cliff_csv(const CliffMap& map, bool with_header) {

@@ -92,7 +92,7 @@ TEST(CliffCsv, ErrorsNameFileAndLine) {
     read_cliff_csv("/nonexistent/cliff.csv");
     FAIL();
   } catch (const ParseError& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/cliff.csv: cannot open the file");
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/cliff.csv: cannot open the file: No such file or directory");
   }
 }
 

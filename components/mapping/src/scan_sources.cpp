@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "semmap/core/bounded_file.hpp"
 #include "semmap/core/io_error.hpp"
+#include "semmap/core/text_fields.hpp"
 #include "semmap/core/kitti.hpp"
 #include "semmap/core/file_listing.hpp"
 #include "semmap/core/pcd.hpp"
@@ -24,6 +26,9 @@ std::vector<std::string> files_with_extensions(const std::string& directory, con
 }
 
 std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
+
+// The largest |stamp| in seconds whose nanoseconds fit an int64 (9.22e18 ns), with a margin.
+constexpr double kMaxStampS = 9.2e9;
 
 class CloudFileSource : public ScanSource {
  public:
@@ -141,21 +146,25 @@ std::unique_ptr<ScanSource> open_kitti(const std::string& directory) {
   if (files.empty()) throw ParseError(scan_dir, 0, "no KITTI .bin scans in the directory");
   std::vector<std::int64_t> stamps(files.size());
   const std::string times_path = directory + "/times.txt";
-  std::ifstream times(times_path);
-  if (times) {
-    std::string line;
-    std::size_t n = 0;
-    while (std::getline(times, line)) {
+  if (fs::exists(times_path, ec)) {
+    // Strict: a line is one finite number of seconds, whole, in int64 nanoseconds' range.
+    const std::string content = read_bounded_file(times_path);
+    std::size_t n = 0, line_no = 0;
+    for (std::size_t begin = 0; begin < content.size();) {
+      std::size_t end = content.find('\n', begin);
+      if (end == std::string::npos) end = content.size();
+      const std::string_view line = text::trim(std::string_view(content).substr(begin, end - begin));
+      begin = end + 1;
+      ++line_no;
       if (line.empty()) continue;
-      if (n >= files.size()) throw ParseError(times_path, n + 1, "more stamps than scans");
-      std::size_t used = 0;
+      if (n >= files.size()) throw ParseError(times_path, line_no, "more stamps than scans");
       double t = 0;
-      try {
-        t = std::stod(line, &used);
-      } catch (const std::exception&) {
-        used = 0;
+      if (!text::parse_finite(line, t)) {
+        throw ParseError(times_path, line_no, "not a time in seconds (one finite number per line): '" + std::string(line) + "'");
       }
-      if (used == 0 || !std::isfinite(t)) throw ParseError(times_path, n + 1, "not a time in seconds: '" + line + "'");
+      if (!(std::abs(t) <= kMaxStampS)) {
+        throw ParseError(times_path, line_no, "time " + std::string(line) + " s is beyond +-9.2e9 s (int64 nanoseconds)");
+      }
       stamps[n++] = seconds_to_ns(t);
     }
     if (n != files.size()) {

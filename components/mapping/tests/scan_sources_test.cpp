@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -46,8 +47,33 @@ TEST(ScanSources, KittiDirectoryReadsStampsFromTimesTxtAndRejectsAShortOne) {
     open_kitti(dir);
     FAIL() << "expected a ParseError";
   } catch (const ParseError& e) {
-    EXPECT_EQ(std::string(e.what()), dir + "/times.txt:2: not a time in seconds: 'fast'");
+    EXPECT_EQ(std::string(e.what()), dir + "/times.txt:2: not a time in seconds (one finite number per line): 'fast'");
   }
+  fs::remove_all(dir);
+}
+
+// Issue 18: "0.1 garbage" and "1e300" were read as stamps (the second as -9223372036.85 s).
+TEST(ScanSources, KittiTimesTxtIsStrictAndNamesTheLine) {
+  const std::string dir = fresh_dir("kitti_times");
+  fs::create_directories(dir + "/velodyne");
+  write_kitti_bin(dir + "/velodyne/000000.bin", two_points());
+  write_kitti_bin(dir + "/velodyne/000001.bin", two_points());
+  const auto error_of = [&](const std::string& times) {
+    if (!times.empty()) std::ofstream(dir + "/times.txt") << times;  // (a fifo would block a writer)
+    try {
+      open_kitti(dir);
+    } catch (const ParseError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string path = dir + "/times.txt";
+  EXPECT_EQ(error_of("0.0\n\n0.1 garbage\n"), path + ":3: not a time in seconds (one finite number per line): '0.1 garbage'");
+  EXPECT_EQ(error_of("0.0\n1e300\n"), path + ":2: time 1e300 s is beyond +-9.2e9 s (int64 nanoseconds)");
+  EXPECT_EQ(error_of("0.0\n  0.5 \n"), "no error");  // blanks around the number are fine
+  fs::remove(path);
+  ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
+  EXPECT_EQ(error_of(""), path + ": not a regular file (a fifo, device or folder is refused)");
   fs::remove_all(dir);
 }
 

@@ -1,12 +1,16 @@
 // Reads config/worlds/*.yaml into a World, strictly (unknown keys and bad values name their key).
 #include <cmath>
 
+#include "semmap/core/bounded_file.hpp"
 #include "semmap/sim/world.hpp"
 
 namespace semmap::sim {
 namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
+// Walkers at any time: a warehouse hall holds hundreds; more is a typo, and each walker costs
+// memory and time every step.
+constexpr int kMaxWalkers = 100000;
 
 Eigen::Vector2d read_xy(const config::Node& node, const std::string& key) {
   const std::vector<double> v = node.required_list<double>(key);
@@ -141,7 +145,7 @@ World read_world(const config::Node& root) {
     w.people.count = p->optional("count", 0);
     w.people.speed_mps = p->optional("speed_mps", w.people.speed_mps);
     w.people.speed_spread_mps = p->optional("speed_spread_mps", w.people.speed_spread_mps);
-    p->check(require_non_negative("count", w.people.count));
+    p->check(require_in_range("count", w.people.count, 0, kMaxWalkers));
     p->check(require_positive("speed_mps", w.people.speed_mps));
     for (const config::Node& f : p->optional_children("flows")) {
       PeopleFlow flow;
@@ -156,6 +160,7 @@ World read_world(const config::Node& root) {
 }
 
 World read_world(const std::string& path) {
+  checked_file_size(path);  // a fifo, device or huge file is refused before it is read
   const config::Node root = config::Node::load_file(path);
   World world = read_world(root);
   root.check_all_keys_used();

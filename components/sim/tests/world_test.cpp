@@ -1,5 +1,8 @@
 #include <cmath>
 #include <map>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <filesystem>
 
 #include <gtest/gtest.h>
 
@@ -97,6 +100,23 @@ TEST(Worlds, BadWorldFilesNameTheKey) {
             "truck, conveyor, wrapper)");
   EXPECT_EQ(error("name: t\nhalls: [{name: h, min_m: [0, 0], max_m: [20, 20]}]\nroute_m: [1, 1]\n"),
             "w.yaml:3: route_m: expected a flat list [x0, y0, x1, y1, ...] of at least 2 points");
+  // Issue 18: 2e9 walkers was a bad_alloc.
+  EXPECT_EQ(error(hall + "people:\n  count: 2000000000\n  flows: [{path_m: [1, 1, 2, 2]}]\n"),
+            "w.yaml:5: people.count: must be in [0, 100000] (got 2000000000)");
+}
+
+TEST(Worlds, AWorldFileThatIsAFifoIsRefusedNamingIt) {
+  const std::string dir = ::testing::TempDir() + "/semmap_world_fifo_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/w.yaml";
+  ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
+  try {
+    read_world(path);
+    ADD_FAILURE() << "read a fifo";
+  } catch (const std::exception& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(path + ": not a regular file", 0), 0u) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Places, AisleBorderAndOutside) {

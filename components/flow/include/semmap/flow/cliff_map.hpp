@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "semmap/core/resource_limits.hpp"
+
 namespace semmap::flow {
 
 struct CliffComponent {
@@ -46,7 +48,8 @@ struct CliffMap {
 // those columns; blank lines skipped. Rows with the same (x, y) form one location (they must agree
 // on p and q). grid_m is inferred as the smallest spacing between distinct x or y. Throws
 // ParseError naming file and line.
-CliffMap read_cliff_csv(const std::string& path);
+// Also refuses a file that is not regular or is larger than limits.max_file_bytes.
+CliffMap read_cliff_csv(const std::string& path, const ResourceLimits& limits = default_resource_limits());
 CliffMap parse_cliff_csv(const std::string& text, const std::string& name_for_errors);
 
 // Writes the reference's column format, with the header line when with_header (CLiFF-LHMP's
