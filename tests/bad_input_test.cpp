@@ -1,5 +1,8 @@
 // Bad input to the real launcher: clear one-line messages, the right exit codes, no crash.
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 
@@ -201,19 +204,25 @@ TEST_F(TruncatedScan, StopPolicyFailsThePlayerAndTheRun) {
 }
 
 TEST(BadInput, AFailingComponentIsReportedAndTheOthersKeepRunning) {
+  // (An unwritable out_dir is refused at start now: r2's player fails at run time instead, at a
+  // truncated scan with on_bad_scan: stop.)
   const std::string dir = make_temp_dir("throw");
-  write_file(dir + "/not_a_dir", "a file where the recorder wants a directory\n");
+  fs::create_directories(dir + "/scans");
+  PointCloud cloud;
+  cloud.points = {{1, 2, 3}, {4, 5, 6}};
+  write_pcd(dir + "/scans/0.pcd", cloud);
+  fs::resize_file(dir + "/scans/0.pcd", fs::file_size(dir + "/scans/0.pcd") - 5);
   write_file(dir + "/c.yaml",
              "launch: {run_until_done: [r1/player], linger_s: 0.2}\n"
              "robots:\n"
              "  - id: r1\n    components:\n"
-             "      - {type: player, params: {rate_hz: 50, wait_for_readers: 2, synthetic: {scan_count: 10, points_per_ring: 100}}}\n"
+             "      - {type: player, params: {rate_hz: 50, wait_for_readers: 1, synthetic: {scan_count: 10, points_per_ring: 100}}}\n"
              "      - {type: recorder, params: {out_dir: " + dir + "/out, topics: [{topic: semmap/scans}]}}\n"
              "  - id: r2\n    components:\n"
-             "      - {type: recorder, params: {out_dir: " + dir + "/not_a_dir, all_robots: true, topics: [{topic: semmap/scans}]}}\n");
+             "      - {type: player, params: {source: pcd_directory, path: " + dir + "/scans, on_bad_scan: stop}}\n");
   const LauncherRun run = run_launcher({dir + "/c.yaml"}, dir);
-  EXPECT_EQ(run.exit_code, 1) << run.output;  // r2/recorder failed for good
-  EXPECT_NE(run.output.find("ERROR r2/recorder: failed: "), std::string::npos) << run.output;
+  EXPECT_EQ(run.exit_code, 1) << run.output;  // r2/player failed for good
+  EXPECT_NE(run.output.find("ERROR r2/player: failed: "), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("INFO  r1/player: done (published 10 scans"), std::string::npos) << run.output;
   EXPECT_EQ(csv_rows(dir + "/out/r1/scans/index.csv").size(), 10u);
   fs::remove_all(dir);
@@ -221,18 +230,145 @@ TEST(BadInput, AFailingComponentIsReportedAndTheOthersKeepRunning) {
 
 TEST(BadInput, AComponentWhoseEndOfRunWritesFailIsReportedAsFailed) {
   // The report writes its files when it stops; where it cannot, the run must not end as a success.
+  // (An out_dir that cannot be created is refused at start now: here the folder is fine but a
+  // folder stands where summary.json goes.)
   const std::string dir = make_temp_dir("stop_failure");
-  write_file(dir + "/not_a_dir", "a file where the report wants a directory\n");
+  fs::create_directories(dir + "/report/summary.json");
   write_file(dir + "/c.yaml",
              "launch: {run_until_done: [r1/player], linger_s: 0.2}\n"
              "robots:\n"
              "  - id: r1\n    components:\n"
              "      - {type: player, params: {rate_hz: 50, synthetic: {scan_count: 5, points_per_ring: 100}}}\n"
-             "      - {type: report, params: {out_dir: " + dir + "/not_a_dir/report}}\n");
+             "      - {type: report, params: {out_dir: " + dir + "/report}}\n");
   const LauncherRun run = run_launcher({dir + "/c.yaml"}, dir);
   EXPECT_EQ(run.exit_code, 1) << run.output;
   EXPECT_NE(run.output.find("ERROR r1/report: failed while stopping: report: "), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find("not_a_dir"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("summary.json"), std::string::npos) << run.output;
+  fs::remove_all(dir);
+}
+
+// Issue 18: --check verifies the files a config names and that its output folders can be
+// created; a duplicate key fails it (before, the first value won and robot r2 never ran).
+TEST(BadInput, CheckVerifiesNamedFilesOutputFoldersAndDuplicateKeys) {
+  const std::string dir = make_temp_dir("check_files");
+  write_file(dir + "/file", "a file where a folder would go\n");
+  const std::string robot = "robots:\n  - id: r1\n    components:\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"dds: {profiles_file: profiles.xml}\n" + robot + "      - {type: player}\n",
+       "c.yaml:1: dds.profiles_file: cannot read the DDS profiles: " + dir + "/profiles.xml: cannot open the file"},
+      {robot + "      - {type: sim, params: {world: worlds/none.yaml}}\n", dir + "/worlds/none.yaml"},
+      {robot + "      - {type: shelves, params: {site: sites/none.yaml}}\n", dir + "/sites/none.yaml"},
+      {robot + "      - {type: declutter, params: {out_dir: file/out}}\n",
+       "c.yaml:4: robots[0].components[0].params.out_dir: " + dir + "/file/out: cannot be created: " + dir +
+           "/file exists and is not a folder"},
+      {robot + "      - {type: report, params: {out_dir: file}}\n",
+       "params.out_dir: " + dir + "/file: the output folder exists and is not a folder"},
+      {robot + "      - {type: player}\nrobots:\n  - id: r2\n    components:\n      - {type: player}\n",
+       "c.yaml:5: robots: duplicate key (first at line 1)"},
+      {robot + "      - {type: player, params: {rate_hz: 5, rate_hz: 50}}\n",
+       "c.yaml:4: robots[0].components[0].params.rate_hz: duplicate key (first at line 4)"},
+      {"launch: {restart: {backoff_initial_s: 1e300, backoff_max_s: 1e300}}\n" + robot + "      - {type: player}\n",
+       "launch.restart.backoff_initial_s: must be in [0, 86400] (got 1e+300)"},
+      {"launch: {linger_s: 1e300}\n" + robot + "      - {type: player}\n", "launch.linger_s: must be in [0, 86400]"},
+      {"robots:\n  - id: ../../x\n    components:\n      - {type: player}\n",
+       "c.yaml:2: robots[0].id: robot id '../../x' is not 1 to 64 of A-Z a-z 0-9 _ -"},
+  };
+  for (const auto& [yaml, expected] : cases) {
+    write_file(dir + "/c.yaml", yaml);
+    const LauncherRun run = run_launcher({"--check", dir + "/c.yaml"}, dir);
+    EXPECT_EQ(run.exit_code, 2) << yaml << run.output;
+    EXPECT_EQ(line_count(run.output), 1u) << run.output;
+    EXPECT_NE(run.output.find(expected), std::string::npos) << yaml << run.output;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/out")) << "--check creates nothing";
+  fs::remove_all(dir);
+}
+
+// A short recording run: a player publishing slowly and a recorder.
+std::string slow_recording_config(const std::string& dir) {
+  return "robots:\n  - id: r1\n    components:\n"
+         "      - {type: player, params: {rate_hz: 20, wait_for_readers: 1, synthetic: {scan_count: 1000, points_per_ring: 50, speed_mps: 0}}}\n"
+         "      - {type: recorder, params: {out_dir: " + dir + "/out, topics: [{topic: semmap/scans}]}}\n";
+}
+
+// SIGHUP (a closed terminal or ssh session) ends the run like SIGTERM: summary printed, outputs
+// flushed, rc 0 (it used to die at once with 129).
+TEST(BadInput, SighupEndsTheRunCleanly) {
+  const std::string dir = make_temp_dir("sighup");
+  write_file(dir + "/c.yaml", slow_recording_config(dir));
+  LaunchedProcess launcher({launcher_path(), dir + "/c.yaml"}, unique_domain_id(), dir + "/out.log");
+  ASSERT_TRUE(eventually([&] { return csv_rows(dir + "/out/r1/scans/index.csv").size() >= 2; }, 20s)) << launcher.log();
+  launcher.signal(SIGHUP);
+  EXPECT_EQ(launcher.wait(20s), 0) << launcher.log();
+  const std::string log = launcher.log();
+  EXPECT_NE(log.find("stopping: received SIGHUP"), std::string::npos) << log;
+  EXPECT_NE(log.find("summary: r1/recorder"), std::string::npos) << log;
+  EXPECT_NE(log.find("INFO  launcher: finished"), std::string::npos) << log;
+  EXPECT_GE(csv_rows(dir + "/out/r1/scans/index.csv").size(), 2u);
+  fs::remove_all(dir);
+}
+
+// `semmap-launch cfg 2>&1 | head -2`: the reader goes away; the launcher must not die of SIGPIPE
+// (rc 141, no outputs) but run to its end and stop cleanly on SIGTERM.
+TEST(BadInput, AClosedOutputPipeDoesNotKillTheLauncher) {
+  const std::string dir = make_temp_dir("sigpipe");
+  write_file(dir + "/c.yaml", slow_recording_config(dir));
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  ::close(fds[0]);
+  const std::string launcher = launcher_path(), config = dir + "/c.yaml";
+  const std::string domain = "SEMMAP_DOMAIN_ID=" + std::to_string(unique_domain_id());
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::signal(SIGPIPE, SIG_DFL);
+    ::dup2(fds[1], STDOUT_FILENO);
+    ::dup2(fds[1], STDERR_FILENO);
+    ::putenv(const_cast<char*>(domain.c_str()));
+    ::execl(launcher.c_str(), launcher.c_str(), config.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  const bool recorded = eventually([&] { return csv_rows(dir + "/out/r1/scans/index.csv").size() >= 2; }, 20s);
+  int status = 0;
+  const bool died_early = ::waitpid(pid, &status, WNOHANG) == pid;
+  if (!died_early) {
+    ::kill(pid, SIGTERM);
+    ::waitpid(pid, &status, 0);
+  }
+  EXPECT_FALSE(died_early) << "ended early, status " << status;
+  EXPECT_TRUE(recorded);
+  EXPECT_TRUE(WIFEXITED(status)) << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  if (WIFEXITED(status)) {
+    EXPECT_EQ(WEXITSTATUS(status), 0);
+  }
+  fs::remove_all(dir);
+}
+
+// process: own runs the launcher's binary again. When that file is deleted (or replaced by a
+// rebuild) during the run, a restart still runs the same build (/proc/self/exe): no
+// "exited with code 127" loop ending in rc 0.
+TEST(BadInput, OwnProcessRestartsSurviveTheBinaryBeingDeleted) {
+  const std::string dir = make_temp_dir("binary_gone");
+  fs::copy_file(launcher_path(), dir + "/semmap-launch");
+  fs::permissions(dir + "/semmap-launch", fs::perms::owner_all);
+  fs::create_directories(dir + "/scans");
+  PointCloud cloud;
+  cloud.points = {{1, 2, 3}, {4, 5, 6}};
+  write_pcd(dir + "/scans/0.pcd", cloud);
+  fs::resize_file(dir + "/scans/0.pcd", fs::file_size(dir + "/scans/0.pcd") - 5);
+  write_file(dir + "/c.yaml",
+             "launch: {restart: {max_restarts: 1, backoff_initial_s: 0.5}}\n"
+             "robots:\n  - id: r1\n    components:\n"
+             "      - {type: player, process: own, params: {source: pcd_directory, path: " + dir + "/scans, on_bad_scan: stop}}\n");
+  LaunchedProcess launcher({dir + "/semmap-launch", dir + "/c.yaml"}, unique_domain_id(), dir + "/out.log");
+  ASSERT_TRUE(eventually([&] { return launcher.log().find("restarting in") != std::string::npos; }, 20s)) << launcher.log();
+  fs::remove(dir + "/semmap-launch");
+  EXPECT_EQ(launcher.wait(20s), 1) << launcher.log();  // the player fails for good after its restart
+  const std::string log = launcher.log();
+  EXPECT_NE(log.find("process restarted"), std::string::npos) << log;
+  EXPECT_EQ(log.find("code 127"), std::string::npos) << log;
+  EXPECT_NE(log.find("failed for good"), std::string::npos) << log;
   fs::remove_all(dir);
 }
 

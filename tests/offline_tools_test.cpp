@@ -469,5 +469,120 @@ TEST(OfflineToolsMap, BadInputIsNamedAndExitsTwo) {
   fs::remove_all(dir);
 }
 
+// Outputs never destroy inputs (issue 18): an --out that is, contains or lies inside an input is
+// refused (rc 2, both named) before any work, and the input is left as it was.
+TEST(OfflineToolsOutputs, AnOutputThatIsContainsOrLiesInsideAnInputIsRefused) {
+  const std::string dir = make_temp_dir("out_in");
+  ASSERT_EQ(run_semmap({"synth-scans", "--out", dir + "/scans", "--count", "3"}, dir).exit_code, 0);
+  fs::copy_file(dir + "/scans/000000.pcd", dir + "/X.pcd");
+  const std::string cloud = read_file(dir + "/X.pcd");
+  ToolRun run = run_semmap({"shelves", dir + "/X.pcd", "--site", std::string(SEMMAP_SOURCE_DIR) + "/config/sites/coop.yaml",
+                            "--out", dir + "/X.pcd"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err, "semmap: --out " + dir + "/X.pcd is the input cloud " + dir +
+                         "/X.pcd: refusing to overwrite an input (choose another --out)\n");
+  EXPECT_EQ(read_file(dir + "/X.pcd"), cloud);
+
+  write_file(dir + "/t.csv", "0,1,0,0,0,0\n");
+  run = run_semmap({"flow", dir + "/t.csv", "--out", dir + "/./t.csv"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("is the input tracks " + dir + "/t.csv"), std::string::npos) << run.err;
+  EXPECT_EQ(read_file(dir + "/t.csv"), "0,1,0,0,0,0\n");
+
+  write_file(dir + "/in.g2o", "VERTEX_SE2 0 0 0 0\n");
+  run = run_semmap({"optimize", dir + "/in.g2o", "--out", dir + "/in.g2o"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("is the input in " + dir + "/in.g2o"), std::string::npos) << run.err;
+
+  // map --scans S --out S would map its own map.pcd as a scan the next time.
+  run = run_semmap({"map", "--scans", dir + "/scans", "--out", dir + "/scans"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--out " + dir + "/scans is the input --scans " + dir + "/scans"), std::string::npos) << run.err;
+  run = run_semmap({"map", "--scans", dir + "/scans", "--out", dir + "/scans/map"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("lies inside the input --scans"), std::string::npos) << run.err;
+  run = run_semmap({"map", "--scans", dir + "/scans", "--out", dir}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--out " + dir + " contains the input --scans " + dir + "/scans"), std::string::npos) << run.err;
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir + "/scans"), fs::directory_iterator()), 4);  // 3 scans + truth
+  fs::remove_all(dir);
+}
+
+// An --out that cannot be created is refused before the work (map and occupancy used to compute
+// everything first); a good run leaves no staging folder behind.
+TEST(OfflineToolsOutputs, AnUnwritableOutIsRefusedBeforeTheWork) {
+  const std::string dir = make_temp_dir("out_unwritable");
+  ASSERT_EQ(run_semmap({"synth-scans", "--out", dir + "/scans", "--count", "3"}, dir).exit_code, 0);
+  write_file(dir + "/file", "a file where a folder would go\n");
+  ToolRun run = run_semmap({"map", "--scans", dir + "/scans", "--out", dir + "/file/map"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err, "semmap: --out " + dir + "/file/map: cannot be created: " + dir + "/file exists and is not a folder\n");
+  run = run_semmap({"occupancy", "--map-dir", dir + "/nowhere", "--out", dir + "/file"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err, "semmap: --out " + dir + "/file: the output folder exists and is not a folder\n");
+  run = run_semmap({"shelves", dir + "/scans/000000.pcd", "--site", dir + "/nowhere.yaml", "--out", dir + "/file/s.json"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--out " + dir + "/file: the output folder exists and is not a folder"), std::string::npos) << run.err;
+
+  run = run_semmap({"map", "--scans", dir + "/scans", "--out", dir + "/map"}, dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  for (const auto& entry : fs::directory_iterator(dir + "/map")) {
+    EXPECT_EQ(entry.path().filename().string().rfind(".semmap-partial", 0), std::string::npos) << entry.path();
+  }
+  EXPECT_TRUE(fs::exists(dir + "/map/map.pcd"));
+  fs::remove_all(dir);
+}
+
+// `semmap ... | head -1`: a closed stdout must not kill the run (SIGPIPE): it finishes and writes.
+TEST(OfflineToolsOutputs, AClosedStdoutDoesNotStopTheRun) {
+  const std::string dir = make_temp_dir("sigpipe_cli");
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  ::close(fds[0]);  // the reader is gone before the first write
+  const std::string semmap = std::string(SEMMAP_BINARY_DIR) + "/bin/semmap";
+  const std::string out = dir + "/scans";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::signal(SIGPIPE, SIG_DFL);  // as a shell starts it
+    ::dup2(fds[1], STDOUT_FILENO);
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, STDERR_FILENO);
+    ::execl(semmap.c_str(), semmap.c_str(), "synth-scans", "--out", out.c_str(), "--count", "2", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFEXITED(status)) << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  if (WIFEXITED(status)) {
+    EXPECT_EQ(WEXITSTATUS(status), 0);
+  }
+  EXPECT_TRUE(fs::exists(out + "/ground_truth.tum"));
+  fs::remove_all(dir);
+}
+
+// semmap --limits FILE.yaml: strict (an unknown key or a zero is named), and applied.
+TEST(OfflineToolsOutputs, LimitsFileIsStrictAndApplies) {
+  const std::string dir = make_temp_dir("cli_limits");
+  write_file(dir + "/typo.yaml", "max_file_byte: 10\n");
+  ToolRun run = run_semmap({"--limits", dir + "/typo.yaml", "info", dir + "/typo.yaml"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find(dir + "/typo.yaml:1: max_file_byte: unknown key"), std::string::npos) << run.err;
+  write_file(dir + "/zero.yaml", "max_elements: 0\n");
+  run = run_semmap({"--limits", dir + "/zero.yaml", "info", dir + "/zero.yaml"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find(dir + "/zero.yaml:1: max_elements: must be > 0 (got 0)"), std::string::npos) << run.err;
+  // A map YAML larger than max_file_bytes is refused naming it (declutter reads it bounded).
+  write_file(dir + "/small.yaml", "max_file_bytes: 8\n");
+  write_file(dir + "/grid.yaml", "image: grid.pgm\nresolution: 0.1\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\nnegate: 0\n");
+  run = run_semmap({"--limits", dir + "/small.yaml", "declutter", dir + "/grid.yaml", "--out", dir + "/out",
+                    "--occupied-thresh", "0.5"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find(dir + "/grid.yaml: the file has"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("max_file_bytes = 8 bytes"), std::string::npos) << run.err;
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace semmap::testing
