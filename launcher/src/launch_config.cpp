@@ -44,7 +44,8 @@ runtime::DdsSettings read_dds(const config::Node& root) {
 
 }  // namespace
 
-LaunchConfig read_launch_config(const std::string& path, const runtime::ComponentRegistry& registry) {
+LaunchConfig read_launch_config(const std::string& path, const runtime::ComponentRegistry& registry,
+                                const std::string& only_component) {
   const config::Node root = config::Node::load_file(path);
   LaunchConfig config;
   config.path = path;
@@ -89,6 +90,11 @@ LaunchConfig read_launch_config(const std::string& path, const runtime::Componen
         spec.configured = registry.create(spec.type);
       } catch (const std::invalid_argument& e) {
         node.fail("type", e.what());
+      }
+      if (!only_component.empty() && spec.full_name() != only_component) {
+        node.skip("params");
+        config.components.push_back(std::move(spec));
+        continue;
       }
       const std::optional<config::Node> params = node.optional_child("params");
       spec.configured->configure(params ? *params : config::Node::from_string("{}", node.where("params")));

@@ -58,6 +58,9 @@ struct LaunchConfig {
 // Throws config::ConfigError (naming file, line and key) for anything invalid: besides the keys and
 // values, the files the config names must exist (dds.profiles_file; worlds and sites are read by
 // the components' configure) and every out_dir must be a folder that can be created and written.
-LaunchConfig read_launch_config(const std::string& path, const runtime::ComponentRegistry& registry);
+// only_component ("robot/name", for the child of process: own): configure that component alone;
+// the others' params are not interpreted (their configure may check folders the parent holds).
+LaunchConfig read_launch_config(const std::string& path, const runtime::ComponentRegistry& registry,
+                                const std::string& only_component = "");
 
 }  // namespace semmap::launcher

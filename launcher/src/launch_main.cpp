@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
 
   semmap::launcher::LaunchConfig config;
   try {
-    config = semmap::launcher::read_launch_config(config_path, registry);
+    config = semmap::launcher::read_launch_config(config_path, registry, run_component);
     semmap::runtime::effective_domain_id(config.dds);  // a bad $SEMMAP_DOMAIN_ID is a config error too
   } catch (const std::exception& e) {
     std::cerr << "semmap-launch: " << e.what() << "\n";
