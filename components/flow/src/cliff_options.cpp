@@ -22,7 +22,7 @@ std::optional<OptionError> CliffOptions::Validate() const {
   if (auto e = require_positive("em_epsilon", em_epsilon)) return e;
   if (auto e = require_positive("em_max_iterations", em_max_iterations)) return e;
   if (auto e = require_in_range("winding_number", winding_number, 0, 5)) return e;
-  if (auto e = require_in_range("max_fit_observations", max_fit_observations, 2, 1000000)) return e;
+  if (auto e = require_in_range("max_fit_observations", max_fit_observations, 2, 2000)) return e;
   return std::nullopt;
 }
 

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <random>
 
 #include "flow_test_data.hpp"
@@ -282,6 +284,37 @@ TEST(SemiWrappedMixture, DensityWrapsAndIntegratesToOne) {
   for (int i = 0; i < 400; ++i)
     for (int j = 0; j < 200; ++j) integral += semi_wrapped_density({(i + 0.5) * dt, (j + 0.5) * dr}, mean, cov, 1) * dt * dr;
   EXPECT_NEAR(integral, 1.0, 1e-3);
+}
+
+}  // namespace
+}  // namespace semmap::flow
+
+namespace semmap::flow {
+namespace {
+
+// Issue 18: 5000 rows at one spot took 120 s. Whatever their headings and speeds, one location's
+// fit is bounded (docs/methods/flow.md, "Bounded work per location").
+TEST(BuildCliffMap, FiveThousandObservationsAtOneSpotAreFittedQuickly) {
+  std::mt19937 rng(18);
+  std::uniform_real_distribution<double> heading(-M_PI, M_PI), speed(0.1, 2.0);
+  for (const char* kind : {"alike", "spread"}) {
+    SCOPED_TRACE(kind);
+    std::vector<PersonObservation> rows(5000);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      rows[i].stamp_s = 0.1 * static_cast<double>(i);
+      rows[i].person_id = static_cast<std::int64_t>(i % 7);
+      rows[i].x_m = 3.0;
+      rows[i].y_m = 4.0;
+      rows[i].speed_mps = kind[0] == 'a' ? 1.2 : speed(rng);
+      rows[i].heading_rad = kind[0] == 'a' ? 0.5 : heading(rng);
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const CliffBuild build = build_cliff_map(rows, CliffOptions{});
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_LT(seconds, 2.0);
+    ASSERT_FALSE(build.map.locations.empty());
+    std::printf("[ measured ] %s: %zu locations in %.3f s\n", kind, build.map.locations.size(), seconds);
+  }
 }
 
 }  // namespace

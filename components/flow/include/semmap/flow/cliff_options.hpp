@@ -45,8 +45,10 @@ struct CliffOptions {
   // implementation has this (its "ridgeline analysis", a different unimodality test) switched off.
   bool merge_unimodal_pairs = true;
   // More moving observations at one location than this: a regular subsample of them is fitted
-  // (mean-shift is quadratic in the count); p and q still count all of them.
-  int max_fit_observations = 2000;
+  // (mean-shift and the clustering are quadratic in the count, EM's merges worse); p and q still
+  // count all of them. 250 samples pin a flow's mean heading to a few degrees; 5000 spread
+  // samples at one spot took 34 s a location with 2000 (issue 18), 0.1 s with 250.
+  int max_fit_observations = 250;
 
   std::optional<OptionError> Validate() const;
 };
