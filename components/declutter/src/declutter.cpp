@@ -80,9 +80,18 @@ const char* to_string(DeclutterStatus status) {
   return "?";
 }
 
-DeclutterResult declutter(const OccupancyGrid& grid, const RoseOptions& options) {
+DeclutterResult declutter(const OccupancyGrid& grid, const RoseOptions& options, const ResourceLimits& limits) {
   if (const auto e = options.Validate()) throw std::invalid_argument("declutter: " + e->field + " " + e->rule);
   if (const auto e = grid.Validate()) throw std::invalid_argument("declutter: grid " + e->field + " " + e->rule);
+  // The DFT's square grows with the longer side, not the cell count: checked before allocating.
+  const auto side = static_cast<std::uint64_t>(std::max(grid.width, grid.height));
+  if (side * side > limits.max_grid_cells) {
+    throw std::invalid_argument("declutter: the grid is " + std::to_string(grid.width) + " x " +
+                                std::to_string(grid.height) + " cells; its DFT works on a square of " +
+                                std::to_string(side) + " x " + std::to_string(side) + " = " +
+                                std::to_string(side * side) + " cells, more than the limit max_grid_cells = " +
+                                std::to_string(limits.max_grid_cells));
+  }
   const auto t_start = Clock::now();
   auto t = t_start;
   DeclutterResult result;

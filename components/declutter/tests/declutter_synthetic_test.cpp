@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "semmap/declutter/declutter.hpp"
 #include "synthetic_warehouse.hpp"
+#include "../../core/tests/peak_rss.hpp"
 
 namespace semmap::declutter {
 namespace {
@@ -186,6 +188,25 @@ TEST(DeclutterDegenerate, ASingleCellHasNoDominantDirection) {
   EXPECT_EQ(r.removed_cells, 0u);
   EXPECT_EQ(r.decluttered.cells, grid.cells);
   EXPECT_EQ(r.occupied_cells, 1u);
+}
+
+// Issue 18: a 40000 x 1 grid made the DFT square 40000 x 40000 (12.8 GB). Refused before any
+// allocation, in a child whose peak memory is measured.
+TEST(DeclutterDegenerate, AGridWhoseDftSquareExceedsTheLimitIsRefusedWithBoundedMemory) {
+  OccupancyGrid grid;
+  grid.width = 40000;
+  grid.height = 1;
+  grid.resolution_m = 100.0;
+  grid.cells.assign(40000, OccupancyGrid::kFree);
+  grid.at(7, 0) = OccupancyGrid::kOccupied;
+  const semmap::testing::ChildOutcome outcome = semmap::testing::run_in_child([&] { declutter(grid); });
+  ASSERT_TRUE(outcome.threw()) << outcome.exit_code;
+  EXPECT_EQ(outcome.message,
+            "declutter: the grid is 40000 x 1 cells; its DFT works on a square of 40000 x 40000 = 1600000000 cells, more "
+            "than the limit max_grid_cells = 100000000");
+  EXPECT_LT(outcome.peak_rss_mb(), 300.0);
+  std::printf("[ measured ] declutter 40000 x 1: refused in %.3f s, peak RSS %.0f MB\n", outcome.wall_s,
+              outcome.peak_rss_mb());
 }
 
 TEST(DeclutterDegenerate, InvalidGridOrOptionsAreRejectedByName) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include <Eigen/Eigenvalues>
 
@@ -88,7 +90,8 @@ double Floor::floor_z_m(double x_m, double y_m) const {
   return z;
 }
 
-std::optional<Floor> estimate_floor(const std::vector<Eigen::Vector3d>& candidates_map_m, const GroundOptions& options) {
+std::optional<Floor> estimate_floor(const std::vector<Eigen::Vector3d>& candidates_map_m, const GroundOptions& options,
+                                    const ResourceLimits& limits) {
   const auto plane = estimate_ground_plane(candidates_map_m, options);
   if (!plane) return std::nullopt;
   Floor floor = Floor::of_plane(*plane);
@@ -100,8 +103,17 @@ std::optional<Floor> estimate_floor(const std::vector<Eigen::Vector3d>& candidat
   }
   floor.tile_m = options.tile_m;
   floor.origin_m = lo;
-  floor.width = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / options.tile_m)));
-  floor.height = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / options.tile_m)));
+  // Checked as doubles before any int or allocation: points 141 km apart are not one floor.
+  const double tiles_x = std::max(1.0, std::ceil((hi.x() - lo.x()) / options.tile_m));
+  const double tiles_y = std::max(1.0, std::ceil((hi.y() - lo.y()) / options.tile_m));
+  if (tiles_x * tiles_y > static_cast<double>(limits.max_grid_cells)) {
+    throw std::length_error("ground plane: the floor points span " + format_number(hi.x() - lo.x()) + " x " +
+                            format_number(hi.y() - lo.y()) + " m: " + format_number(tiles_x) + " x " +
+                            format_number(tiles_y) + " tiles of tile_m " + format_number(options.tile_m) +
+                            " m, more than the limit max_grid_cells = " + std::to_string(limits.max_grid_cells));
+  }
+  floor.width = static_cast<int>(tiles_x);
+  floor.height = static_cast<int>(tiles_y);
   const std::size_t tiles = static_cast<std::size_t>(floor.width) * static_cast<std::size_t>(floor.height);
   std::vector<std::vector<float>> offsets(tiles);
   for (const auto& p : candidates_map_m) {
@@ -122,34 +134,58 @@ std::optional<Floor> estimate_floor(const std::vector<Eigen::Vector3d>& candidat
     known[t] = true;
     ++known_count;
   }
-  // Tiles without a floor of their own take the mean of known neighbours, ring by ring.
-  while (known_count > 0 && known_count < tiles) {
-    std::vector<bool> next = known;
-    for (int j = 0; j < floor.height; ++j) {
-      for (int i = 0; i < floor.width; ++i) {
-        const std::size_t t = static_cast<std::size_t>(j) * floor.width + i;
-        if (known[t]) continue;
-        double sum = 0;
-        int n = 0;
-        for (int dj = -1; dj <= 1; ++dj) {
-          for (int di = -1; di <= 1; ++di) {
-            const int a = i + di, b = j + dj;
-            if (a < 0 || b < 0 || a >= floor.width || b >= floor.height) continue;
-            const std::size_t u = static_cast<std::size_t>(b) * floor.width + a;
-            if (known[u]) {
-              sum += floor.correction_m[u];
-              ++n;
-            }
-          }
-        }
-        if (n > 0) {
-          floor.correction_m[t] = static_cast<float>(sum / n);
-          next[t] = true;
-          ++known_count;
-        }
+  // Tiles without a floor of their own take the mean of known neighbours, ring by ring. Each ring
+  // is the unknown tiles next to a known one: linear in the tiles, however far the rings reach.
+  const auto for_neighbours = [&](std::size_t t, auto&& visit) {
+    const int i = static_cast<int>(t % static_cast<std::size_t>(floor.width));
+    const int j = static_cast<int>(t / static_cast<std::size_t>(floor.width));
+    for (int dj = -1; dj <= 1; ++dj) {
+      for (int di = -1; di <= 1; ++di) {
+        const int a = i + di, b = j + dj;
+        if ((di == 0 && dj == 0) || a < 0 || b < 0 || a >= floor.width || b >= floor.height) continue;
+        visit(static_cast<std::size_t>(b) * floor.width + a);
       }
     }
-    known = std::move(next);
+  };
+  std::vector<bool> queued = known;
+  std::vector<std::size_t> ring;
+  for (std::size_t t = 0; t < tiles && known_count > 0; ++t) {
+    if (!known[t]) continue;
+    for_neighbours(t, [&](std::size_t u) {
+      if (!queued[u]) {
+        queued[u] = true;
+        ring.push_back(u);
+      }
+    });
+  }
+  std::vector<float> values;
+  while (!ring.empty()) {
+    values.assign(ring.size(), 0.0f);
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      double sum = 0;
+      int n = 0;
+      for_neighbours(ring[k], [&](std::size_t u) {
+        if (known[u]) {
+          sum += floor.correction_m[u];
+          ++n;
+        }
+      });
+      values[k] = static_cast<float>(sum / n);
+    }
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      floor.correction_m[ring[k]] = values[k];
+      known[ring[k]] = true;
+    }
+    std::vector<std::size_t> next;
+    for (std::size_t t : ring) {
+      for_neighbours(t, [&](std::size_t u) {
+        if (!queued[u]) {
+          queued[u] = true;
+          next.push_back(u);
+        }
+      });
+    }
+    ring = std::move(next);
   }
   return floor;
 }

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "semmap/core/format.hpp"
@@ -135,7 +136,7 @@ void OccupancyMapper::rebuild(OccupancyUpdate& update, double extra_margin_m) {
         if (q.z() < origin.z() - options_.ground.min_below_sensor_m) candidates.push_back(q);
       }
     }
-    ground_ = estimate_floor(candidates, options_.ground);
+    ground_ = estimate_floor(candidates, options_.ground, options_.limits);
     if (!ground_) {
       throw std::runtime_error("occupancy: no floor found among the " + std::to_string(candidates.size()) +
                                " points below the sensors (a near-level plane with at least " +
@@ -152,6 +153,16 @@ void OccupancyMapper::rebuild(OccupancyUpdate& update, double extra_margin_m) {
   const double margin = options_.margin_m + extra_margin_m;
   bounds.min_m.head<2>().array() -= margin;
   bounds.max_m.head<2>().array() += margin;
+  // The 2D grid the voxel columns make, as doubles before anything is allocated.
+  const double columns_x = std::ceil((bounds.max_m.x() - bounds.min_m.x()) / options_.resolution_m) + 1.0;
+  const double columns_y = std::ceil((bounds.max_m.y() - bounds.min_m.y()) / options_.resolution_m) + 1.0;
+  if (!(columns_x * columns_y <= static_cast<double>(options_.limits.max_grid_cells))) {
+    throw MapTooLarge("occupancy: the keyframes span " + format_number(bounds.max_m.x() - bounds.min_m.x()) + " x " +
+                          format_number(bounds.max_m.y() - bounds.min_m.y()) + " m: " + format_number(columns_x) + " x " +
+                          format_number(columns_y) + " cells at resolution_m " + format_number(options_.resolution_m) +
+                          " m, more than the limit max_grid_cells = " + std::to_string(options_.limits.max_grid_cells),
+                      std::numeric_limits<std::size_t>::max());
+  }
   const auto max_bytes = static_cast<std::size_t>(options_.max_memory_mb * 1024.0 * 1024.0);
   map_ = std::make_unique<VoxelOccupancyMap>(bounds, options_.resolution_m, options_.model, max_bytes);
   for (auto& [stamp, k] : keyframes_) {

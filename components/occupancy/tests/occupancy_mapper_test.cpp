@@ -187,6 +187,38 @@ TEST(OccupancyMapper, RefusesAMapTooLargeForItsMemoryLimit) {
   EXPECT_THROW(mapper.update(), MapTooLarge);
 }
 
+// Issue 18: keyframes 141 km apart were a bad_alloc with no cause named.
+TEST(OccupancyMapper, KeyframesFarApartAreRefusedNamingTheExtent) {
+  PointCloud scan;
+  scan.points = {{1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+  OccupancyMapper planar(OccupancyOptions{});
+  planar.add_keyframe(0, scan, Eigen::Isometry3d::Identity());
+  planar.add_keyframe(1, scan, Eigen::Isometry3d(Eigen::Translation3d(100000.0, 100000.0, 0.0)));
+  try {
+    planar.update();
+    FAIL() << "mapped 141 km";
+  } catch (const MapTooLarge& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("occupancy: the keyframes span 100003 x 100003 m: ", 0), 0u) << what;
+    EXPECT_NE(what.find(" cells at resolution_m 0.1 m, more than the limit max_grid_cells = 100000000"), std::string::npos)
+        << what;
+  }
+  // In 3D the floor's tiles are the first grid the extent sizes.
+  PointCloud floor;
+  for (int i = 0; i < 400; ++i) floor.points.emplace_back(static_cast<float>(i % 20) * 0.2f, static_cast<float>(i / 20) * 0.2f, -1.0f);
+  OccupancyMapper mapper(OccupancyOptions{});
+  mapper.add_keyframe(0, floor, Eigen::Isometry3d::Identity());
+  mapper.add_keyframe(1, floor, Eigen::Isometry3d(Eigen::Translation3d(100000.0, 100000.0, 0.0)));
+  try {
+    mapper.update();
+    FAIL() << "mapped 141 km";
+  } catch (const std::length_error& e) {
+    EXPECT_NE(std::string(e.what()).find("tiles of tile_m 5 m, more than the limit max_grid_cells = 100000000"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(OccupancyOptions, ValidateNamesTheFieldAndSaysWhatIsWrong) {
   OccupancyOptions options;
   options.band.h_min_m = 2.5;

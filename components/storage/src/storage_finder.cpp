@@ -108,9 +108,15 @@ std::vector<Eigen::Vector2d> region_polygon(const OccupancyGrid& grid, const cv:
 }  // namespace
 
 StorageResult find_storage(const OccupancyGrid& decluttered, const std::optional<FlowInput>& flow,
-                           const std::vector<PickSlot>& pick_slots, const StorageOptions& options) {
+                           const std::vector<PickSlot>& pick_slots, const StorageOptions& options,
+                           const ResourceLimits& limits) {
   if (auto e = options.Validate()) throw std::invalid_argument("storage options: " + e->field + " " + e->rule);
   if (auto e = decluttered.Validate()) throw std::invalid_argument("storage map: " + e->field + " " + e->rule);
+  if (decluttered.cells.size() > limits.max_grid_cells) {
+    throw std::invalid_argument("storage map: " + std::to_string(decluttered.width) + " x " +
+                                std::to_string(decluttered.height) + " = " + std::to_string(decluttered.cells.size()) +
+                                " cells, more than the limit max_grid_cells = " + std::to_string(limits.max_grid_cells));
+  }
   if (flow && !(std::isfinite(flow->cell_m) && flow->cell_m > 0)) {
     throw std::invalid_argument("storage flow: cell_m must be finite and > 0");
   }

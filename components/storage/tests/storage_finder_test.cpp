@@ -47,6 +47,18 @@ std::size_t count(const std::vector<std::uint8_t>& mask) {
   return n;
 }
 
+// Issue 18: a huge map took 36 s and 6.1 GB; a grid over max_grid_cells is refused at once.
+TEST(Storage, AGridOverTheCellLimitIsRefused) {
+  ResourceLimits limits;
+  limits.max_grid_cells = 100;
+  try {
+    find_storage(hall(2.0, 1.0), std::nullopt, {}, StorageOptions{}, limits);
+    FAIL() << "a 200-cell grid passed a limit of 100";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "storage map: 20 x 10 = 200 cells, more than the limit max_grid_cells = 100");
+  }
+}
+
 TEST(Storage, AnEmptyHallIsStorageUpToTheClearanceFromItsWalls) {
   const OccupancyGrid g = hall(12, 8);
   const StorageOptions options;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "semmap/core/occupancy_grid.hpp"
+#include "semmap/core/resource_limits.hpp"
 #include "semmap/declutter/gaussian_mixture.hpp"
 #include "semmap/declutter/rose_options.hpp"
 
@@ -53,8 +54,11 @@ struct DeclutterResult {
   DeclutterTimings timings;
 };
 
-// Throws std::invalid_argument when the options or the grid do not validate (naming the field).
-DeclutterResult declutter(const OccupancyGrid& grid, const RoseOptions& options = {});
+// Throws std::invalid_argument when the options or the grid do not validate (naming the field), or
+// when the grid, or the square its DFT works on (side: the grid's longer side), has more than
+// limits.max_grid_cells cells: a 40000 x 1 grid would need a 40000 x 40000 transform.
+DeclutterResult declutter(const OccupancyGrid& grid, const RoseOptions& options = {},
+                          const ResourceLimits& limits = default_resource_limits());
 
 const char* to_string(DeclutterStatus status);
 

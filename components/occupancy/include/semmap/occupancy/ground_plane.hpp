@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "semmap/core/options.hpp"
+#include "semmap/core/resource_limits.hpp"
 
 namespace semmap::occupancy {
 
@@ -67,6 +68,9 @@ std::optional<GroundPlane> estimate_ground_plane(const std::vector<Eigen::Vector
 
 // The plane, then the tile corrections from the same candidates (the median offset of the points
 // within tile_band_m of the plane, per tile; tiles without enough take their neighbours').
-std::optional<Floor> estimate_floor(const std::vector<Eigen::Vector3d>& candidates_map_m, const GroundOptions& options);
+// Throws std::length_error naming the extent when the tiles would be more than
+// limits.max_grid_cells.
+std::optional<Floor> estimate_floor(const std::vector<Eigen::Vector3d>& candidates_map_m, const GroundOptions& options,
+                                    const ResourceLimits& limits = default_resource_limits());
 
 }  // namespace semmap::occupancy

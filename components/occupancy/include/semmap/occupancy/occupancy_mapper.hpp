@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "semmap/core/resource_limits.hpp"
 #include "semmap/core/occupancy_grid.hpp"
 #include "semmap/core/point_cloud.hpp"
 #include "semmap/core/pose.hpp"
@@ -36,6 +37,9 @@ struct OccupancyOptions {
   // A keyframe that moved more than this since it was raytraced makes the map rebuild.
   double rebuild_translation_m = 0.02;
   double rebuild_rotation_rad = 0.0035;  // 0.2 deg
+  // The largest 2D grid (cells in x-y: the voxel map's columns, the floor's tiles): keyframes far
+  // apart are refused with the extent rather than a bad_alloc. Set by the caller (config limits).
+  ResourceLimits limits;
 
   std::optional<OptionError> Validate() const;
 };

@@ -24,6 +24,7 @@
 
 #include "semmap/core/occupancy_grid.hpp"
 #include "semmap/core/options.hpp"
+#include "semmap/core/resource_limits.hpp"
 #include "semmap/core/pick_slots.hpp"
 #include "semmap/flow/cliff_map.hpp"
 
@@ -85,8 +86,10 @@ struct StorageResult {
 };
 
 // flow: nullopt to use traversability alone (said in the notes). Throws std::invalid_argument for
-// invalid options or an inconsistent grid (OccupancyGrid::Validate).
+// invalid options, an inconsistent grid (OccupancyGrid::Validate), or a grid of more than
+// limits.max_grid_cells cells (the distance transforms and labels take ~30 bytes a cell).
 StorageResult find_storage(const OccupancyGrid& decluttered, const std::optional<FlowInput>& flow,
-                           const std::vector<PickSlot>& pick_slots, const StorageOptions& options = {});
+                           const std::vector<PickSlot>& pick_slots, const StorageOptions& options = {},
+                           const ResourceLimits& limits = default_resource_limits());
 
 }  // namespace semmap::storage
