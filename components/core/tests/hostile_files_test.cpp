@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -76,6 +77,8 @@ void expect_refused(const std::string& path, const std::function<void()>& read, 
   }
   EXPECT_LT(outcome.wall_s, 5.0) << outcome.message;
   EXPECT_LT(outcome.peak_rss_mb(), kMaxPeakRssMb) << outcome.message;
+  std::printf("[ measured ] %s: refused in %.3f s, peak RSS %.0f MB\n", fs::path(path).filename().c_str(), outcome.wall_s,
+              outcome.peak_rss_mb());
 }
 
 // Every file reader, by name, taking a path (and limits).
