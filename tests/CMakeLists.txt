@@ -15,6 +15,13 @@ if(TARGET system_tests)
   add_dependencies(system_tests semmap-launch semmap)
 endif()
 
+# A foreign participant's samples against a real launcher (docs/security.md).
+semmap_add_test(hostile_dds_tests SOURCES hostile_dds_test.cpp
+  LIBS semmap_test_harness semmap::runtime LABELS system TIMEOUT 120)
+if(TARGET hostile_dds_tests)
+  add_dependencies(hostile_dds_tests semmap-launch)
+endif()
+
 # semmap places: the tool, and the component under the launcher.
 semmap_add_test(places_tool_tests SOURCES places_tool_test.cpp places_system_test.cpp
   LIBS semmap_test_harness semmap::core nlohmann_json::nlohmann_json LABELS system TIMEOUT 120)

@@ -8,7 +8,7 @@ configure_file(src/embedded_profiles.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded
 
 semmap_add_library(runtime
   SOURCES src/dds_settings.cpp src/dds_security.cpp src/dds_config.cpp src/participant.cpp src/logger.cpp src/registry.cpp src/convert.cpp
-          src/component_host.cpp src/sample_checks.cpp src/sample_drops.cpp src/robot_claims.cpp
+          src/component_host.cpp src/sample_checks.cpp src/sample_drops.cpp src/robot_claims.cpp src/checked_type.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/embedded_profiles.cpp
   PUBLIC_LIBS semmap::core semmap::idl Threads::Threads)
 

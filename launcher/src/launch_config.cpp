@@ -65,6 +65,8 @@ LaunchConfig read_launch_config(const std::string& path, const runtime::Componen
   }
 
   if (auto limits = root.optional_child("limits")) config::read_resource_limits(*limits, config.limits);
+  // The process's limits from here on: components' readers, algorithms and DDS readers use them.
+  set_default_resource_limits(config.limits);
 
   std::set<std::string> robot_ids;
   std::set<std::string> full_names;

@@ -10,17 +10,24 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <mutex>
 #include <set>
+#include <thread>
 
 #include "child_process.hpp"
 #include "semmap/core/format.hpp"
 #include "semmap/runtime/component_host.hpp"
+#include "semmap/runtime/robot_claims.hpp"
 
 namespace semmap::launcher {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
+
+// How long a starting launcher listens for other launchers' claims before it starts anything
+// (discovery on this machine takes tens of ms; a claim that comes later still stops the run).
+constexpr auto kClaimWait = 300ms;
 
 // The signals the launcher waits for (blocked, taken with sigtimedwait).
 sigset_t launcher_signals() {
@@ -96,6 +103,36 @@ int run_launch(LaunchConfig& config) {
     if (!note.empty()) log.warn(note);
   }
 
+  // One launcher per component of a robot on the domain (docs/security.md): announce ours, give the
+  // others' announcements a moment to arrive, and refuse to start what another launcher already runs.
+  participant = std::make_shared<runtime::Participant>(config.dds, "semmap-launch");
+  const runtime::Claimant self = runtime::Claimant::self(config.path);
+  ::setenv("SEMMAP_RUN_ID", self.id().c_str(), 1);  // children inherit it: a restarted recorder resumes
+  std::mutex refused_mutex;
+  std::optional<std::string> refused;
+  std::vector<runtime::ClaimedComponent> claimed;
+  for (const ComponentSpec& spec : config.components) claimed.push_back({spec.robot_id, spec.name});
+  auto claims = std::make_unique<runtime::RobotClaims>(participant, claimed, self, [&](const runtime::ClaimConflict& c) {
+    const std::string what = c.component.full_name() + " is also run by " + c.other.describe();
+    if (!c.we_started_later) {
+      log.warn(what + ", which started later and refuses to run it");
+      return;
+    }
+    std::lock_guard<std::mutex> lock(refused_mutex);
+    if (!refused) refused = what;
+  });
+  auto refusal = [&]() -> std::optional<std::string> {
+    std::lock_guard<std::mutex> lock(refused_mutex);
+    if (!refused) return std::nullopt;
+    return *refused + ", started earlier: two launchers would interleave its samples under one robot id "
+                      "(stop the other launcher, or give this robot another id)";
+  };
+  std::this_thread::sleep_for(kClaimWait);
+  if (const auto why = refusal()) {
+    log.error("refusing to start: " + *why);
+    return 1;
+  }
+
   for (ComponentSpec& spec : config.components) {
     if (spec.own_process) {
       Supervised s;
@@ -104,7 +141,6 @@ int run_launch(LaunchConfig& config) {
       children.emplace(spec.full_name(), std::move(s));
       continue;
     }
-    if (!participant) participant = std::make_shared<runtime::Participant>(config.dds, "semmap-launch");
     runtime::ComponentContext context{spec.robot_id, spec.name, participant, runtime::Logger(spec.robot_id, spec.name)};
     hosts.push_back(std::make_unique<runtime::ComponentHost>(std::move(spec.configured), spec.type, std::move(context)));
   }
@@ -128,6 +164,12 @@ int run_launch(LaunchConfig& config) {
     const int signo = wait_signal(50ms);
     if (is_stop_signal(signo)) {
       stop_reason = "received " + signal_name(signo);
+      break;
+    }
+    if (const auto why = refusal()) {  // a claim that arrived after the start
+      log.error(*why);
+      stop_reason = "another launcher runs the same component";
+      any_failed = true;
       break;
     }
     // Reap every child that ended, and schedule its restart.
@@ -265,6 +307,7 @@ int run_launch(LaunchConfig& config) {
              ", " + std::to_string(child.restarts) + " restart(s)");
   }
   hosts.clear();
+  claims.reset();
   participant.reset();
   log.info(any_failed ? "finished with failures" : "finished");
   return any_failed ? 1 : 0;

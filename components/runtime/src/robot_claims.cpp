@@ -39,7 +39,7 @@ Claimant Claimant::self(const std::string& config) {
 
 struct RobotClaims::Impl {
   Claimant self;
-  std::set<std::string> robot_ids;
+  std::set<ClaimedComponent> components;
   OnConflict on_conflict;
   std::mutex mutex;
   std::set<std::string> reported;  // robot_id + claimant already reported
@@ -47,13 +47,14 @@ struct RobotClaims::Impl {
   std::unique_ptr<Reader<msg::RobotClaimPubSubType>> reader;
 
   void on_claim(const msg::RobotClaim& m) {
-    if (m.claimant() == self.id() || !robot_ids.count(m.robot_id())) return;
+    const ClaimedComponent claimed{m.robot_id(), m.component_name()};
+    if (m.claimant() == self.id() || !components.count(claimed)) return;
     {
       std::lock_guard<std::mutex> lock(mutex);
-      if (!reported.insert(m.robot_id() + '\n' + m.claimant()).second) return;
+      if (!reported.insert(claimed.full_name() + '\n' + m.claimant()).second) return;
     }
     ClaimConflict conflict;
-    conflict.robot_id = m.robot_id();
+    conflict.component = claimed;
     conflict.other.host = m.host();
     conflict.other.pid = m.pid();
     conflict.other.config = m.config();
@@ -66,18 +67,19 @@ struct RobotClaims::Impl {
   }
 };
 
-RobotClaims::RobotClaims(std::shared_ptr<Participant> participant, const std::vector<std::string>& robot_ids,
+RobotClaims::RobotClaims(std::shared_ptr<Participant> participant, const std::vector<ClaimedComponent>& components,
                          Claimant self, OnConflict on_conflict)
     : impl_(std::make_unique<Impl>()) {
   impl_->self = std::move(self);
-  impl_->robot_ids.insert(robot_ids.begin(), robot_ids.end());
+  impl_->components.insert(components.begin(), components.end());
   impl_->on_conflict = std::move(on_conflict);
   impl_->reader = std::make_unique<Reader<msg::RobotClaimPubSubType>>(
       participant, kRobotClaims, [impl = impl_.get()](const msg::RobotClaim& m) { impl->on_claim(m); });
   impl_->writer = std::make_unique<Writer<msg::RobotClaimPubSubType>>(participant, kRobotClaims);
-  for (const std::string& id : impl_->robot_ids) {
+  for (const ClaimedComponent& component : impl_->components) {
     msg::RobotClaim claim;
-    claim.robot_id(id);
+    claim.robot_id(component.robot_id);
+    claim.component_name(component.name);
     claim.claimant(impl_->self.id());
     claim.host(impl_->self.host);
     claim.pid(static_cast<std::int32_t>(impl_->self.pid));

@@ -283,6 +283,7 @@ SampleCheck check_sample(const msg::Status& m, const ResourceLimits& /*limits*/)
 
 SampleCheck check_sample(const msg::RobotClaim& m, const ResourceLimits& /*limits*/) {
   if (auto d = check_robot_id(m.robot_id())) return d;
+  if (auto d = check_name("component_name", m.component_name())) return d;
   if (auto d = check_name("claimant", m.claimant())) return d;
   if (auto d = check_name("host", m.host())) return d;
   // The config is a path: bounded, printed through printable().

@@ -22,10 +22,10 @@ struct ResourceLimits {
   std::optional<OptionError> Validate() const;
 };
 
-// The limits readers use when the caller passes none.
-inline const ResourceLimits& default_resource_limits() {
-  static const ResourceLimits limits;
-  return limits;
-}
+// The limits readers, algorithms and DDS readers use when the caller passes none: the defaults
+// above, or what the program set at start from its config (`limits:`) or `semmap --limits`.
+const ResourceLimits& default_resource_limits();
+// Sets them for the whole process. Call once at start, before any thread reads them.
+void set_default_resource_limits(const ResourceLimits& limits);
 
 }  // namespace semmap

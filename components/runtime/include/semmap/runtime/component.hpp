@@ -23,13 +23,17 @@ namespace semmap::runtime {
 
 struct ComponentContext {
   ComponentContext(std::string robot_id_, std::string name_, std::shared_ptr<Participant> participant_, Logger logger_)
-      : robot_id(std::move(robot_id_)), name(std::move(name_)), participant(std::move(participant_)), logger(std::move(logger_)) {}
+      : robot_id(std::move(robot_id_)),
+        name(std::move(name_)),
+        participant(std::move(participant_)),
+        logger(std::move(logger_)),
+        limits(default_resource_limits()) {}
 
   std::string robot_id;                      // the robot this instance serves
   std::string name;                          // the component's name within the robot
   std::shared_ptr<Participant> participant;  // shared by the components of one process
   Logger logger;
-  ResourceLimits limits;                     // what one sample may claim (the config's limits:)
+  ResourceLimits limits;                     // what one sample may claim (the process's: the config's limits:)
   std::shared_ptr<SampleDrops> drops;        // the readers' refused samples (the host creates it)
 };
 

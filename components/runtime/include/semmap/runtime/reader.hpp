@@ -15,6 +15,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
 #include "semmap/core/robot_id.hpp"
+#include "semmap/runtime/checked_type.hpp"
 #include "semmap/runtime/component.hpp"
 #include "semmap/runtime/logger.hpp"
 #include "semmap/runtime/participant.hpp"
@@ -46,7 +47,7 @@ class Reader {
       : participant_(std::move(participant)),
         drops_(drops ? std::move(drops) : std::make_shared<SampleDrops>(Logger("", "dds"))),
         listener_(spec.name, std::move(callback), std::move(robot_filter), std::move(on_error), limits, drops_.get()) {
-    eprosima::fastdds::dds::TypeSupport type(new PubSubType());
+    eprosima::fastdds::dds::TypeSupport type(new CheckedType<PubSubType>());
     eprosima::fastdds::dds::Topic& topic = participant_->topic(spec.name, type);
     reader_ = participant_->subscriber().create_datareader_with_profile(&topic, spec.qos_profile, &listener_);
     if (reader_ == nullptr) {

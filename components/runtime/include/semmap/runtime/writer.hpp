@@ -10,6 +10,7 @@
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 
+#include "semmap/runtime/checked_type.hpp"
 #include "semmap/runtime/participant.hpp"
 #include "semmap/runtime/topics.hpp"
 
@@ -22,7 +23,7 @@ class Writer {
 
   Writer(std::shared_ptr<Participant> participant, const TopicSpec& spec)
       : participant_(std::move(participant)), spec_(spec) {
-    eprosima::fastdds::dds::TypeSupport type(new PubSubType());
+    eprosima::fastdds::dds::TypeSupport type(new CheckedType<PubSubType>());
     eprosima::fastdds::dds::Topic& topic = participant_->topic(spec.name, type);
     writer_ = participant_->publisher().create_datawriter_with_profile(&topic, spec.qos_profile);
     if (writer_ == nullptr) {
