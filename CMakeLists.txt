@@ -12,6 +12,7 @@ option(SEMMAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(SEMMAP_BUILD_TESTS "Build the unit and system tests" ON)
 option(SEMMAP_BUILD_BENCH "Build the benchmark programs" ON)
 option(SEMMAP_UNIT_TESTS_ONLY "Build only the libraries and unit tests (the sanitizer build)" OFF)
+option(SEMMAP_FUZZ "Build the libFuzzer binary semmap_fuzz (clang; scripts/fuzz.sh)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   message(STATUS "No CMAKE_BUILD_TYPE given: using RelWithDebInfo (pass -DCMAKE_BUILD_TYPE=Release for the release build)")
@@ -41,6 +42,9 @@ endif()
 
 add_subdirectory(idl)
 add_subdirectory(components)
+if(SEMMAP_BUILD_TESTS OR SEMMAP_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 if(NOT SEMMAP_UNIT_TESTS_ONLY)
   add_subdirectory(launcher)
   if(SEMMAP_BUILD_TESTS)

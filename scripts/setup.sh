@@ -11,6 +11,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev zlib1g-dev liboctomap-dev
   cyclonedds-dev cyclonedds-tools  # the second DDS implementation of the interoperability test
   iproute2 procps openssl
+  clang libclang-rt-14-dev  # libFuzzer for scripts/fuzz.sh
 )
 
 missing=()

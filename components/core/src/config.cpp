@@ -62,7 +62,14 @@ constexpr const char* expected_name() {
 // (yaml-cpp keeps both entries, and `node[key]` would silently take the first). The walk is
 // bounded, so a document of aliases that expands exponentially cannot hang it.
 void check_duplicate_keys(const YAML::Node& yaml, const std::string& path, const std::string& source,
-                          std::size_t& budget) {
+                          std::size_t& budget, std::size_t depth = 0) {
+  // An alias inside its own anchor (`a: &a [*a]`) makes yaml-cpp build a cycle: without a depth
+  // bound the walk overflowed the stack (found by fuzzing: tests/fuzz/corpus/config_yaml).
+  if (depth > kMaxConfigDepth) {
+    throw ConfigError(source + line_suffix(yaml.Mark()) + ": " + (path.empty() ? "(top level)" : path) +
+                      ": nested deeper than " + std::to_string(kMaxConfigDepth) +
+                      " levels (an alias inside its own anchor?)");
+  }
   if (budget == 0) {
     throw ConfigError(source + line_suffix(yaml.Mark()) + ": " + (path.empty() ? "(top level)" : path) +
                       ": the document has more than " + std::to_string(kMaxConfigNodes) +
@@ -79,11 +86,11 @@ void check_duplicate_keys(const YAML::Node& yaml, const std::string& path, const
         if (!it->second.is_null()) message += " (first at line " + std::to_string(it->second.line + 1) + ")";
         throw ConfigError(message);
       }
-      check_duplicate_keys(entry.second, join(path, key), source, budget);
+      check_duplicate_keys(entry.second, join(path, key), source, budget, depth + 1);
     }
   } else if (yaml.IsSequence()) {
     for (std::size_t i = 0; i < yaml.size(); ++i) {
-      check_duplicate_keys(yaml[i], path + "[" + std::to_string(i) + "]", source, budget);
+      check_duplicate_keys(yaml[i], path + "[" + std::to_string(i) + "]", source, budget, depth + 1);
     }
   }
 }

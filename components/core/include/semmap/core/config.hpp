@@ -23,6 +23,7 @@ namespace semmap::config {
 // counted every time they are used).
 inline constexpr std::uint64_t kMaxConfigBytes = 16ull << 20;
 inline constexpr std::size_t kMaxConfigNodes = 1'000'000;
+inline constexpr std::size_t kMaxConfigDepth = 100;  // nesting levels of one config document
 
 class ConfigError : public std::runtime_error {
  public:
