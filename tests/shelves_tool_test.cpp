@@ -132,7 +132,7 @@ TEST(ShelvesTool, BadInputIsNamedAndExitsTwo) {
   const std::string& dir = simulated_truth();
   ToolRun run = run_semmap({"eval-shelves", "--detected", dir + "/missing.json", "--truth", truth_path()}, dir);
   EXPECT_EQ(run.exit_code, 2);
-  EXPECT_NE(run.err.find(dir + "/missing.json: cannot open for reading"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find(dir + "/missing.json: cannot open the file"), std::string::npos) << run.err;
 
   write_file(dir + "/broken.json", "{\"frame\": \"map\", \"pick_slots\": [");
   run = run_semmap({"eval-shelves", "--detected", truth_path(), "--truth", dir + "/broken.json"}, dir);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "semmap/core/fleet_robot_id.hpp"
+#include "semmap/core/robot_id.hpp"
 
 namespace semmap::fleet {
 namespace {
@@ -52,6 +53,7 @@ FleetMapOptions read_fleet_map_options(const config::Node& params) {
     const config::Node& robot = listed[i];
     FleetRobotOptions r;
     r.robot_id = robot.required<std::string>("id");
+    if (auto problem = robot_id_problem(r.robot_id)) robot.fail("id", *problem);
     if (r.robot_id == kFleetRobotId) {
       robot.fail("id", std::string("'") + kFleetRobotId + "' is the fleet map's own id, not a robot's");
     }

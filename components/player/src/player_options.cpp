@@ -5,7 +5,9 @@
 namespace semmap::player {
 
 std::optional<OptionError> PlayerOptions::Validate() const {
-  if (auto e = require_positive("rate_hz", rate_hz)) return e;
+  // 1 mHz to 10 kHz: 1e-300 made the period overflow to a negative wait (446,672 scans in 8 s).
+  if (auto e = require_in_range("rate_hz", rate_hz, 1e-3, 1e4)) return e;
+  if (auto e = require_in_range("synthetic.scan_rate_hz", synthetic.scan_rate_hz, 1e-3, 1e4)) return e;
   if (auto e = require_non_negative("loops", loops)) return e;
   if (auto e = require_non_negative("wait_for_readers", wait_for_readers)) return e;
   if (auto e = require_positive("wait_timeout_s", wait_timeout_s)) return e;

@@ -26,6 +26,7 @@
 #include "semmap/report/report_outputs.hpp"
 #include "semmap/report/truth_scores.hpp"
 #include "semmap/runtime/convert.hpp"
+#include "semmap/core/robot_id.hpp"
 #include "semmap/runtime/reader.hpp"
 #include "semmap/runtime/topics.hpp"
 #include "semmap/sim/world.hpp"
@@ -40,6 +41,7 @@ class ReportNode : public runtime::Component {
     if (params.has("robot")) {
       robot_ = params.required<std::string>("robot");
       if (robot_.empty()) params.fail("robot", "must not be empty (leave it out for the component's own robot)");
+      if (auto problem = robot_id_problem(robot_)) params.fail("robot", *problem);
     }
     out_dir_ = params.resolve_path(params.required<std::string>("out_dir"));
     if (params.has("truth_world")) {

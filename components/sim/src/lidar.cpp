@@ -8,7 +8,7 @@ std::optional<OptionError> LidarOptions::Validate() const {
   if (auto e = require_in_range("rings", rings, 1, 256)) return e;
   if (auto e = require_in_range("vertical_fov_deg", vertical_fov_deg, 0.0, 180.0)) return e;
   if (auto e = require_in_range("azimuth_step_deg", azimuth_step_deg, 0.01, 10.0)) return e;
-  if (auto e = require_positive("rate_hz", rate_hz)) return e;
+  if (auto e = require_in_range("rate_hz", rate_hz, 1e-3, 1e4)) return e;  // 1 mHz to 10 kHz
   if (auto e = require_non_negative("min_range_m", min_range_m)) return e;
   if (max_range_m <= min_range_m) return OptionError{"max_range_m", "must be > min_range_m"};
   if (auto e = require_non_negative("range_noise_m", range_noise_m)) return e;
