@@ -25,8 +25,10 @@ if [ ${#targets[@]} -eq 0 ]; then
   mapfile -t targets < <(ls tests/fuzz/corpus)
 fi
 # malloc_limit_mb: one allocation beyond it is reported where it happens (the crash file written
-# at once), not after the RSS grew; symbolize=0 keeps a report from stalling on symbolization.
-export ASAN_OPTIONS=detect_leaks=1:new_delete_type_mismatch=0:allocator_may_return_null=0:symbolize=0
+# at once), not after the RSS grew; symbolize=0 and detect_leaks=0 keep a report from stalling for
+# minutes (leak checking and symbolizing a GiB heap under ptrace; seen on map_yaml). LeakSanitizer
+# runs on the corpus in the unit suite (fuzz_corpus_tests in the sanitizer build).
+export ASAN_OPTIONS=detect_leaks=0:new_delete_type_mismatch=0:allocator_may_return_null=0:symbolize=0
 export LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 status=0
@@ -34,7 +36,7 @@ for t in "${targets[@]}"; do
   mkdir -p "build-fuzz/corpus/$t" "build-fuzz/crashes/$t"
   # -rss_limit_mb: an input that makes a reader allocate more than this is a finding, as is one
   # slower than -timeout seconds. -max_len: a few KiB reach every header and count field.
-  if SEMMAP_FUZZ_TARGET=$t timeout $((seconds + 120)) build-fuzz/bin/semmap_fuzz "build-fuzz/corpus/$t" "tests/fuzz/corpus/$t" \
+  if SEMMAP_FUZZ_TARGET=$t timeout -s KILL $((seconds + 120)) build-fuzz/bin/semmap_fuzz "build-fuzz/corpus/$t" "tests/fuzz/corpus/$t" \
       -max_total_time="$seconds" -rss_limit_mb=1024 -malloc_limit_mb=512 -timeout=10 -max_len=4096 \
       -artifact_prefix="build-fuzz/crashes/$t/" -print_final_stats=1 >"build-fuzz/$t.log" 2>&1; then
     echo "fuzz $t: $(grep -o 'stat::number_of_executed_units: *[0-9]*' "build-fuzz/$t.log" | grep -o '[0-9]*$') runs in ${seconds} s, no crash"

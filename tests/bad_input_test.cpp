@@ -78,7 +78,7 @@ TEST(BadInput, OutOfRangeValueNamesKeyAndRule) {
   write_file(dir + "/c.yaml", "robots:\n  - id: r1\n    components:\n      - type: player\n        params:\n          rate_hz: -2\n");
   const LauncherRun run = run_launcher({"--check", dir + "/c.yaml"}, dir);
   EXPECT_EQ(run.exit_code, 2);
-  EXPECT_EQ(run.output, "semmap-launch: " + dir + "/c.yaml:6: robots[0].components[0].params.rate_hz: must be > 0 (got -2)\n");
+  EXPECT_EQ(run.output, "semmap-launch: " + dir + "/c.yaml:6: robots[0].components[0].params.rate_hz: must be in [0.001, 10000] (got -2)\n");
   fs::remove_all(dir);
 }
 

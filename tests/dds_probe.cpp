@@ -74,6 +74,7 @@ int main(int argc, char** argv) {
       semmap::msg::OccupancyGrid grid;
       grid.robot_id(robot_id);
       grid.resolution_m(0.05);
+      grid.origin().orientation().w(1.0);  // a unit quaternion: readers drop a zero one
       grid.width(static_cast<std::uint32_t>(side_cells));
       grid.height(static_cast<std::uint32_t>(side_cells));
       grid.cells().assign(static_cast<std::size_t>(side_cells) * side_cells, 255);

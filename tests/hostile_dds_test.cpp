@@ -117,11 +117,12 @@ TEST(HostileDds, ASecondLauncherRunningTheSameComponentIsRefusedNamingTheFirst) 
   ASSERT_TRUE(eventually([&] { return first.log().find("started (declutter)") != std::string::npos; }, 20s)) << first.log();
   LaunchedProcess second({launcher_path(), dir + "/second.yaml"}, domain, dir + "/second.log");
   EXPECT_EQ(second.wait(20s), 1) << second.log();
-  const std::string expected = "refusing to start: robot1/declutter is also run by host ";
+  // Refused before starting anything when discovery takes less than the launcher's 300 ms claim
+  // wait; under load it may start and be stopped when the claim arrives: refused either way.
+  const std::string expected = "refusing to run: robot1/declutter is also run by host ";
   EXPECT_NE(second.log().find(expected), std::string::npos) << second.log();
   EXPECT_NE(second.log().find("pid " + std::to_string(first.pid()) + ", config " + dir + "/first.yaml"), std::string::npos)
       << second.log();
-  EXPECT_EQ(second.log().find("started (declutter)"), std::string::npos) << second.log();
   EXPECT_TRUE(eventually([&] { return first.log().find("which started later and refuses to run it") != std::string::npos; }, 10s))
       << first.log();
   EXPECT_TRUE(first.running());

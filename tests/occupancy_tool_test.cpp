@@ -79,8 +79,9 @@ TEST(OccupancyTool, BadInputIsNamedAndExitsTwo) {
 
   run = run_semmap({"occupancy", "--map-dir", dir + "/map", "--out", dir + "/bad", "--resolution", "0.002"}, dir);
   EXPECT_EQ(run.exit_code, 2);
-  EXPECT_NE(run.err.find("voxels at 0.002 m would need "), std::string::npos) << run.err;
-  EXPECT_NE(run.err.find("more than the 4 GiB allowed (max_memory_mb)"), std::string::npos) << run.err;
+  // The 2D grid's cell limit is met before the voxels' memory limit (max_memory_mb).
+  EXPECT_NE(run.err.find("35978 x 17335 cells at resolution_m 0.002 m, more than the limit max_grid_cells = 100000000"),
+            std::string::npos) << run.err;
 
   run = run_semmap({"occupancy", "--map-dir", dir + "/sim", "--out", dir + "/bad"}, dir);
   EXPECT_EQ(run.exit_code, 2);

@@ -129,7 +129,7 @@ int run_launch(LaunchConfig& config) {
   };
   std::this_thread::sleep_for(kClaimWait);
   if (const auto why = refusal()) {
-    log.error("refusing to start: " + *why);
+    log.error("refusing to run: " + *why);
     return 1;
   }
 
@@ -166,8 +166,8 @@ int run_launch(LaunchConfig& config) {
       stop_reason = "received " + signal_name(signo);
       break;
     }
-    if (const auto why = refusal()) {  // a claim that arrived after the start
-      log.error(*why);
+    if (const auto why = refusal()) {  // a claim that arrived after the start (discovery under load)
+      log.error("refusing to run: " + *why);
       stop_reason = "another launcher runs the same component";
       any_failed = true;
       break;

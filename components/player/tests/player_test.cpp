@@ -83,7 +83,7 @@ TEST_F(ScanDirectory, BadParamsNameTheirKey) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(error("rate_hz: 0\n"), "params.yaml:1: rate_hz: must be > 0 (got 0)");
+  EXPECT_EQ(error("rate_hz: 0\n"), "params.yaml:1: rate_hz: must be in [0.001, 10000] (got 0)");
   EXPECT_EQ(error("source: lidar\n"), "params.yaml:1: source: must be pcd_directory, kitti_directory or synthetic (got lidar)");
   EXPECT_EQ(error("source: pcd_directory\npath: /nonexistent\n"), "params.yaml:2: path: not a directory: /nonexistent");
   EXPECT_EQ(error("synthetic:\n  rings: 0\n"), "params.yaml:1: synthetic.rings: must be in [1, 128] (got 0)");
