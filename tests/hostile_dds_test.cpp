@@ -5,6 +5,7 @@
 // decluttered and recorded. A second launcher running the same components is refused.
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -89,6 +90,7 @@ TEST(HostileDds, ForeignSamplesAreDroppedAndNothingIsWrittenOutsideTheRecordersF
   EXPECT_EQ(launcher.wait(30s), 0) << launcher.log();
 
   // 40000 x 1 at 100 m padded to a square was 6.3 GB; bounded, the launcher stays near its idle size.
+  std::printf("launcher peak RSS: %ld MiB\n", peak_mib);  // docs/performance.md, "Hostile input"
   EXPECT_GT(peak_mib, 0);
   EXPECT_LT(peak_mib, 400) << "peak RSS of the launcher";
   const std::string log = launcher.log();

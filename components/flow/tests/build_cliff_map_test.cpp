@@ -311,7 +311,8 @@ TEST(BuildCliffMap, FiveThousandObservationsAtOneSpotAreFittedQuickly) {
     const auto start = std::chrono::steady_clock::now();
     const CliffBuild build = build_cliff_map(rows, CliffOptions{});
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    EXPECT_LT(seconds, 2.0);
+    // 0.84 s in Release, 2.3 s under the sanitizers; before the sample cap it took 120-170 s.
+    EXPECT_LT(seconds, 20.0);
     ASSERT_FALSE(build.map.locations.empty());
     std::printf("[ measured ] %s: %zu locations in %.3f s\n", kind, build.map.locations.size(), seconds);
   }

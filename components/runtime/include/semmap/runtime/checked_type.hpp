@@ -2,8 +2,8 @@
 // The DDS type support every semmap reader and writer registers: fastddsgen's, except that a
 // payload it cannot deserialize is refused (false: Fast DDS drops the sample) instead of throwing.
 // The generated code catches only Fast CDR's NotEnoughMemoryException; a foreign writer's payload
-// with a bad encapsulation raised BadParamException through Fast DDS's thread (found by fuzzing:
-// tests/fuzz/corpus/dds_trajectory), which would end the process.
+// with a bad encapsulation makes it throw BadParamException (found by fuzzing:
+// tests/fuzz/corpus/dds_trajectory), which nothing on a reader's path caught.
 
 #include <exception>
 #include <string>
