@@ -581,6 +581,12 @@ TEST(OfflineToolsOutputs, LimitsFileIsStrictAndApplies) {
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find(dir + "/grid.yaml: the file has"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("max_file_bytes = 8 bytes"), std::string::npos) << run.err;
+  // The limits hold for the libraries' readers too, not only the tools' own reads.
+  write_file(dir + "/cloud.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+                                 "POINTS 1\nDATA ascii\n1 2 3\n");
+  run = run_semmap({"--limits", dir + "/small.yaml", "info", dir + "/cloud.pcd"}, dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find(dir + "/cloud.pcd: the file has"), std::string::npos) << run.err;
   fs::remove_all(dir);
 }
 

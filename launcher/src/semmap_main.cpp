@@ -57,6 +57,8 @@ int main(int argc, char** argv) {
     if (!limits_path.empty()) {
       const semmap::config::Node root = semmap::config::Node::load_file(limits_path);
       semmap::config::read_resource_limits(root, semmap::tools::cli_limits());
+      // Every reader and algorithm of this run, not only the tools' own reads.
+      semmap::set_default_resource_limits(semmap::tools::cli_limits());
     }
     for (const auto& tool : tools) {
       if (*tool.command) return tool.run();

@@ -1,5 +1,6 @@
 #include "semmap/core/map_server.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -29,6 +30,52 @@ namespace fs = std::filesystem;
 std::size_t line_of(const YAML::Node& node) {
   const YAML::Mark mark = node.Mark();
   return mark.is_null() ? 0 : static_cast<std::size_t>(mark.line) + 1;
+}
+
+// Counts the documents of a YAML text that hold something, stopping at two, without building
+// them. YAML::LoadAll (yaml-cpp 0.7) loops for ever on some malformed inputs: a 117-byte
+// ",,,,[[[[..." appended documents until memory ran out (found by fuzzing:
+// tests/fuzz/corpus/map_yaml). Like LoadAll, an empty document ends the count.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark&) override { content = false; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { saw(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string&) override { saw(mark); }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    saw(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    saw(mark);
+  }
+  void OnMapEnd() override {}
+
+  YAML::Mark start;  // where the document's root begins
+  bool content = false;
+
+ private:
+  void saw(const YAML::Mark& mark) {
+    if (!content) start = mark;
+    content = true;
+  }
+};
+
+struct DocumentCount {
+  std::size_t documents = 0;  // 0, 1 or 2 (two or more)
+  std::size_t second_line = 0;
+};
+
+DocumentCount count_documents(const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentCounter counter;
+  DocumentCount count;
+  while (count.documents < 2 && parser.HandleNextDocument(counter) && counter.content) {
+    if (++count.documents == 2) count.second_line = static_cast<std::size_t>(counter.start.line) + 1;
+  }
+  return count;
 }
 
 std::string describe(const YAML::Node& node) {
@@ -126,15 +173,15 @@ OccupancyGrid to_occupancy_grid(const MapImage& image, const MapMetadata& metada
 // ---------------------------------------------------------------- YAML
 
 MapMetadata parse_map_metadata(const std::string& text, const std::string& file) {
-  std::vector<YAML::Node> documents;
+  YAML::Node root;
   try {
-    documents = YAML::LoadAll(text);
+    const DocumentCount count = count_documents(text);
+    if (count.documents == 0) throw ParseError(file, 1, "empty: expected a mapping with the keys " + known_keys_list());
+    if (count.documents > 1) throw ParseError(file, count.second_line, "more than one YAML document");
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ParseError(file, e.mark.is_null() ? 0 : static_cast<std::size_t>(e.mark.line) + 1, "not valid YAML: " + e.msg);
   }
-  if (documents.empty()) throw ParseError(file, 1, "empty: expected a mapping with the keys " + known_keys_list());
-  if (documents.size() > 1) throw ParseError(file, line_of(documents[1]), "more than one YAML document");
-  const YAML::Node& root = documents[0];
   const std::size_t root_line = std::max<std::size_t>(1, line_of(root));
   if (!root.IsMap()) throw ParseError(file, root_line, "expected a mapping of keys to values, got " + describe(root));
 
