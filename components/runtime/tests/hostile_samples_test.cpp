@@ -13,6 +13,7 @@
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <semmap/msg/OccupancyGridPubSubTypes.h>
 
+#include "dds_test_support.hpp"
 #include "semmap/runtime/convert.hpp"
 #include "semmap/runtime/reader.hpp"
 #include "semmap/runtime/robot_claims.hpp"
@@ -21,21 +22,8 @@
 namespace semmap::runtime {
 namespace {
 
-DdsSettings isolated_settings() {
-  DdsSettings settings;
-  settings.domain_id = 150 + static_cast<int>(getpid() % 80);
-  return settings;
-}
-
-template <class Predicate>
-bool wait_until(Predicate predicate, std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!predicate()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
-}
+using testing::isolated_settings;
+using testing::wait_until;
 
 msg::OccupancyGrid grid_sample(const std::string& robot, std::uint64_t version) {
   OccupancyGrid grid;

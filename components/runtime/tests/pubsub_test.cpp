@@ -12,6 +12,7 @@
 #include <semmap/msg/StatusPubSubTypes.h>
 #include <semmap/msg/TrajectoryPubSubTypes.h>
 
+#include "dds_test_support.hpp"
 #include "semmap/runtime/convert.hpp"
 #include "semmap/runtime/reader.hpp"
 #include "semmap/runtime/writer.hpp"
@@ -19,22 +20,8 @@
 namespace semmap::runtime {
 namespace {
 
-DdsSettings isolated_settings() {
-  DdsSettings settings;
-  // Tests run side by side: a domain of their own unless the environment chose one.
-  settings.domain_id = 150 + static_cast<int>(getpid() % 80);
-  return settings;
-}
-
-template <class Predicate>
-bool wait_until(Predicate predicate, std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!predicate()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
-}
+using testing::isolated_settings;
+using testing::wait_until;
 
 msg::Trajectory trajectory_of(const std::string& robot, int poses) {
   Trajectory t;
