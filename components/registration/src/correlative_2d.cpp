@@ -5,6 +5,20 @@
 #include <stdexcept>
 
 namespace semmap {
+namespace {
+
+// Translation offsets searched, in cells: -steps_xy .. steps_xy on each axis.
+int translation_steps(const CorrelativeOptions& o) { return static_cast<int>(std::floor(o.window_xy_m / o.cell_m)); }
+
+// Branch-and-bound depth: the coarsest level's block (2^depth cells) spans the whole window.
+int pyramid_depth(const CorrelativeOptions& o) {
+  const int span = 2 * translation_steps(o) + 1;
+  int depth = 0;
+  while ((1 << depth) < span) ++depth;
+  return depth;
+}
+
+}  // namespace
 
 std::optional<OptionError> CorrelativeOptions::Validate() const {
   if (auto e = require_in_range("cell_m", cell_m, 0.005, 10.0)) return e;
@@ -13,6 +27,8 @@ std::optional<OptionError> CorrelativeOptions::Validate() const {
   if (auto e = require_in_range("window_yaw_rad", window_yaw_rad, 0.0, M_PI)) return e;
   if (auto e = require_in_range("yaw_step_rad", yaw_step_rad, 1e-4, 1.0)) return e;
   if (auto e = require_non_negative("guess_penalty", guess_penalty)) return e;
+  if (auto e = require_positive("penalty_distance_m", penalty_distance_m)) return e;
+  if (auto e = require_positive("penalty_yaw_rad", penalty_yaw_rad)) return e;
   return std::nullopt;
 }
 
@@ -47,6 +63,36 @@ LikelihoodGrid2D::LikelihoodGrid2D(const PointCloud& map, const CorrelativeOptio
       }
     }
   }
+  if (options.branch_and_bound) build_pyramid();
+}
+
+void LikelihoodGrid2D::build_pyramid() {
+  const int depth = pyramid_depth(options_);
+  pyramid_pad_ = (1 << depth) - 1;
+  const int pad = pyramid_pad_;
+  const int w = width_ + pad, h = height_ + pad;
+  const auto index = [w](int x, int y) { return static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x); };
+  pyramid_.assign(static_cast<std::size_t>(depth) + 1, std::vector<float>());
+  std::vector<float>& base = pyramid_[0];
+  base.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0.0f);
+  for (int y = 0; y < height_; ++y) {
+    for (int x = 0; x < width_; ++x) {
+      base[index(x + pad, y + pad)] = likelihood_[static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(x)];
+    }
+  }
+  // Level k from level k - 1: the block of 2^k cells is the four blocks of 2^(k-1) it is made of.
+  for (int k = 1; k <= depth; ++k) {
+    const std::vector<float>& finer = pyramid_[static_cast<std::size_t>(k) - 1];
+    std::vector<float>& level = pyramid_[static_cast<std::size_t>(k)];
+    level.assign(finer.size(), 0.0f);
+    const int half = 1 << (k - 1);
+    const auto at = [&](int x, int y) { return x < w && y < h ? finer[index(x, y)] : 0.0f; };
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        level[index(x, y)] = std::max(std::max(at(x, y), at(x + half, y)), std::max(at(x, y + half), at(x + half, y + half)));
+      }
+    }
+  }
 }
 
 double LikelihoodGrid2D::at(double x_m, double y_m) const {
@@ -64,40 +110,144 @@ struct CorrelativeSearch {
     double yaw = 0.0;                              // rad
   };
 
-  // Scores every (yaw, dx, dy) of a grid centred at (t0, yaw0): yaw0 + k yaw_step for |k| <= steps_yaw,
-  // t0 + (i, j) * stride cells for |i|, |j| <= steps_xy. The guess penalty is measured from
-  // (guess_t, guess_yaw), so both search levels rank poses the same way.
-  static void search(const std::vector<Eigen::Vector2d>& points, const LikelihoodGrid2D& map, const Eigen::Vector2d& t0,
-                     double yaw0, int steps_xy, int stride, int steps_yaw, double yaw_step, const Eigen::Vector2d& guess_t,
-                     double guess_yaw, double penalty_xy, double penalty_yaw, Best& best) {
+  // The scan's points in raster cells at one yaw, before the translation offset.
+  struct RotatedScan {
+    double yaw = 0.0;
+    double yaw_cost = 0.0;
+    std::vector<int> cx, cy;
+  };
+
+  struct Problem {
+    const LikelihoodGrid2D& map;
+    std::vector<RotatedScan> rotations;
+    Eigen::Vector2d guess_t;
+    double penalty_per_cell2 = 0.0;  // guess penalty per squared cell of offset
+    int steps_xy = 0;
+    std::size_t scored = 0;
+  };
+
+  static Problem make_problem(const std::vector<Eigen::Vector2d>& points, const LikelihoodGrid2D& map,
+                              const Eigen::Vector2d& guess_t, double guess_yaw) {
     const CorrelativeOptions& o = map.options_;
-    const int w = map.width_, h = map.height_;
-    std::vector<int> cx(points.size()), cy(points.size());
+    const double n = static_cast<double>(points.size());
+    const double penalty_xy = o.guess_penalty * n / (o.penalty_distance_m * o.penalty_distance_m);
+    const double penalty_yaw = o.guess_penalty * n / (o.penalty_yaw_rad * o.penalty_yaw_rad);
+    Problem problem{map, {}, guess_t, penalty_xy * o.cell_m * o.cell_m, translation_steps(o), 0};
+    const int steps_yaw = static_cast<int>(std::floor(o.window_yaw_rad / o.yaw_step_rad));
+    problem.rotations.reserve(static_cast<std::size_t>(2 * steps_yaw + 1));
     for (int k = -steps_yaw; k <= steps_yaw; ++k) {
-      const double yaw = yaw0 + k * yaw_step;
-      const double c = std::cos(yaw), s = std::sin(yaw);
+      RotatedScan r;
+      r.yaw = guess_yaw + k * o.yaw_step_rad;
+      const double dyaw = r.yaw - guess_yaw;
+      r.yaw_cost = penalty_yaw * dyaw * dyaw;
+      const double c = std::cos(r.yaw), s = std::sin(r.yaw);
+      r.cx.resize(points.size());
+      r.cy.resize(points.size());
       for (std::size_t i = 0; i < points.size(); ++i) {
-        const double x = t0.x() + c * points[i].x() - s * points[i].y();
-        const double y = t0.y() + s * points[i].x() + c * points[i].y();
-        cx[i] = static_cast<int>(std::floor((x - map.origin_m_.x()) / o.cell_m));
-        cy[i] = static_cast<int>(std::floor((y - map.origin_m_.y()) / o.cell_m));
+        const double x = guess_t.x() + c * points[i].x() - s * points[i].y();
+        const double y = guess_t.y() + s * points[i].x() + c * points[i].y();
+        r.cx[i] = static_cast<int>(std::floor((x - map.origin_m_.x()) / o.cell_m));
+        r.cy[i] = static_cast<int>(std::floor((y - map.origin_m_.y()) / o.cell_m));
       }
-      const double dyaw = yaw - guess_yaw;
-      const double yaw_cost = penalty_yaw * dyaw * dyaw;
-      for (int dy = -steps_xy; dy <= steps_xy; ++dy) {
-        for (int dx = -steps_xy; dx <= steps_xy; ++dx) {
-          double sum = 0.0;
-          for (std::size_t i = 0; i < points.size(); ++i) {
-            const int x = cx[i] + dx * stride, y = cy[i] + dy * stride;
-            if (x < 0 || y < 0 || x >= w || y >= h) continue;
-            sum += map.likelihood_[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)];
-          }
-          const Eigen::Vector2d t = t0 + Eigen::Vector2d(dx, dy) * (stride * o.cell_m);
-          const double value = sum - penalty_xy * (t - guess_t).squaredNorm() - yaw_cost;
-          if (value > best.value) best = {value, sum, t, yaw};
-        }
+      problem.rotations.push_back(std::move(r));
+    }
+    return problem;
+  }
+
+  // The summed likelihood of the scan at (dx, dy) cells: exact at level 0; at level k an upper
+  // bound of it over the offsets [dx, dx + 2^k) x [dy, dy + 2^k).
+  static double sum_at(const Problem& p, const RotatedScan& r, int dx, int dy, int level) {
+    const LikelihoodGrid2D& map = p.map;
+    double sum = 0.0;
+    if (level == 0) {
+      const int w = map.width_, h = map.height_;
+      for (std::size_t i = 0; i < r.cx.size(); ++i) {
+        const int x = r.cx[i] + dx, y = r.cy[i] + dy;
+        if (x < 0 || y < 0 || x >= w || y >= h) continue;
+        sum += map.likelihood_[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)];
+      }
+      return sum;
+    }
+    const std::vector<float>& grid = map.pyramid_[static_cast<std::size_t>(level)];
+    const int pad = map.pyramid_pad_;
+    const int w = map.width_ + pad, h = map.height_ + pad;
+    for (std::size_t i = 0; i < r.cx.size(); ++i) {
+      const int x = r.cx[i] + dx + pad, y = r.cy[i] + dy + pad;
+      if (x < 0 || y < 0 || x >= w || y >= h) continue;  // the whole block is outside the raster
+      sum += grid[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)];
+    }
+    return sum;
+  }
+
+  // The guess penalty at the offset of [lo, hi] nearest to the guess: its lowest over the block.
+  static double min_penalty(const Problem& p, int lo_x, int hi_x, int lo_y, int hi_y) {
+    const auto nearest = [](int lo, int hi) { return lo > 0 ? lo : (hi < 0 ? hi : 0); };
+    const double ex = nearest(lo_x, hi_x), ey = nearest(lo_y, hi_y);
+    return p.penalty_per_cell2 * (ex * ex + ey * ey);
+  }
+
+  static void consider(Problem& p, const RotatedScan& r, int dx, int dy, Best& best) {
+    ++p.scored;
+    const double sum = sum_at(p, r, dx, dy, 0);
+    const double value = sum - p.penalty_per_cell2 * (static_cast<double>(dx) * dx + static_cast<double>(dy) * dy) - r.yaw_cost;
+    if (value > best.value) {
+      best = {value, sum, p.guess_t + Eigen::Vector2d(dx, dy) * p.map.options_.cell_m, r.yaw};
+    }
+  }
+
+  // Every pose of the window.
+  static void exhaustive(Problem& p, Best& best) {
+    for (const RotatedScan& r : p.rotations) {
+      for (int dy = -p.steps_xy; dy <= p.steps_xy; ++dy) {
+        for (int dx = -p.steps_xy; dx <= p.steps_xy; ++dx) consider(p, r, dx, dy, best);
       }
     }
+  }
+
+  struct Node {
+    double bound = 0.0;
+    std::size_t rotation = 0;
+    int dx = 0, dy = 0;  // the block's lowest offset, cells
+    int level = 0;
+  };
+
+  static Node bounded(const Problem& p, std::size_t rotation, int dx, int dy, int level) {
+    const RotatedScan& r = p.rotations[rotation];
+    const int size = 1 << level;
+    const int hi_x = std::min(dx + size - 1, p.steps_xy), hi_y = std::min(dy + size - 1, p.steps_xy);
+    const double bound = sum_at(p, r, dx, dy, level) - min_penalty(p, dx, hi_x, dy, hi_y) - r.yaw_cost;
+    return {bound, rotation, dx, dy, level};
+  }
+
+  // Depth first, best bound first; a block whose bound cannot beat the best pose found is dropped.
+  static void branch(Problem& p, std::vector<Node>& nodes, Best& best) {
+    std::sort(nodes.begin(), nodes.end(), [](const Node& a, const Node& b) { return a.bound > b.bound; });
+    for (const Node& node : nodes) {
+      if (!(node.bound > best.value)) break;
+      if (node.level == 0) {
+        consider(p, p.rotations[node.rotation], node.dx, node.dy, best);
+        continue;
+      }
+      const int half = 1 << (node.level - 1);
+      std::vector<Node> children;
+      children.reserve(4);
+      for (int oy : {0, half}) {
+        for (int ox : {0, half}) {
+          const int dx = node.dx + ox, dy = node.dy + oy;
+          if (dx > p.steps_xy || dy > p.steps_xy) continue;  // outside the window
+          children.push_back(bounded(p, node.rotation, dx, dy, node.level - 1));
+        }
+      }
+      branch(p, children, best);
+    }
+  }
+
+  static void branch_and_bound(Problem& p, Best& best) {
+    const int depth = static_cast<int>(p.map.pyramid_.size()) - 1;
+    std::vector<Node> roots;
+    roots.reserve(p.rotations.size());
+    for (std::size_t r = 0; r < p.rotations.size(); ++r) roots.push_back(bounded(p, r, -p.steps_xy, -p.steps_xy, depth));
+    branch(p, roots, best);
   }
 
   static CorrelativeResult run(const PointCloud& scan, const LikelihoodGrid2D& map, const Eigen::Isometry3d& guess) {
@@ -108,24 +258,21 @@ struct CorrelativeSearch {
       if (p.allFinite()) points.emplace_back(p.x(), p.y());
     }
     if (points.empty() || map.empty()) return result;
-    const CorrelativeOptions& o = map.options_;
     const Eigen::Vector2d guess_t = guess.translation().head<2>();
     const double guess_yaw = std::atan2(guess.linear()(1, 0), guess.linear()(0, 0));
-    const double n = static_cast<double>(points.size());
-    const double penalty_xy = o.window_xy_m > 0 ? o.guess_penalty * n / (o.window_xy_m * o.window_xy_m) : 0.0;
-    const double penalty_yaw = o.window_yaw_rad > 0 ? o.guess_penalty * n / (o.window_yaw_rad * o.window_yaw_rad) : 0.0;
-    // One level: every cell and yaw step of the window. (A coarse-to-fine search over every
-    // second cell was measured to lose the true peak on intel and derail the odometry.)
-    Best fine;
-    search(points, map, guess_t, guess_yaw, static_cast<int>(std::floor(o.window_xy_m / o.cell_m)), 1,
-           static_cast<int>(std::floor(o.window_yaw_rad / o.yaw_step_rad)), o.yaw_step_rad, guess_t, guess_yaw, penalty_xy,
-           penalty_yaw, fine);
+    Problem problem = make_problem(points, map, guess_t, guess_yaw);
+    Best best;
+    if (map.options_.branch_and_bound) {
+      branch_and_bound(problem, best);
+    } else {
+      exhaustive(problem, best);
+    }
     result.found = true;
-    result.score = fine.sum / n;
-    result.T_map_scan = guess;
-    result.T_map_scan.translation().head<2>() = fine.t;
+    result.poses_scored = problem.scored;
+    result.score = best.sum / static_cast<double>(points.size());
+    result.T_map_scan.translation().head<2>() = best.t;
     result.T_map_scan.linear() =
-        Eigen::AngleAxisd(fine.yaw - guess_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * guess.linear();
+        Eigen::AngleAxisd(best.yaw - guess_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * guess.linear();
     return result;
   }
 };

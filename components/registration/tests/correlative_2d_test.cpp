@@ -63,6 +63,35 @@ TEST(Correlative2D, FindsAPoseAWholeScanOffTheGuessAndD2DRefinesIt) {
   EXPECT_LT(std::abs(yaw_of(from_match.T_target_source) - yaw_of(T_true)), 0.3 * kPi / 180.0);
 }
 
+// Branch and bound is exact: over scans far off the guess and windows as wide as the 2D laser
+// defaults', it finds the pose the exhaustive search finds, with the same score, scoring a fraction
+// of the poses.
+TEST(Correlative2D, BranchAndBoundFindsTheExhaustiveOptimum) {
+  const PointCloud map = room(4, 60);
+  CorrelativeOptions exhaustive;
+  exhaustive.window_xy_m = 2.0;
+  exhaustive.window_yaw_rad = 1.6;
+  exhaustive.yaw_step_rad = 0.05;
+  CorrelativeOptions bnb = exhaustive;
+  exhaustive.branch_and_bound = false;
+  const LikelihoodGrid2D raster_exhaustive(map, exhaustive), raster_bnb(map, bnb);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> offset(-1.8, 1.8), turn(-1.5, 1.5);
+  for (int trial = 0; trial < 4; ++trial) {
+    const Eigen::Isometry3d T_true = planar_T(offset(rng), offset(rng), turn(rng));
+    PointCloud scan;
+    for (const auto& p : room(10 + static_cast<unsigned>(trial), 8).points) scan.points.push_back(T_true.inverse().cast<float>() * p);
+    const Eigen::Isometry3d guess = planar_T(0.3 * trial - 0.8, 0.1, 0.2 * trial - 0.5);
+    const CorrelativeResult a = correlative_match_2d(scan, raster_exhaustive, guess);
+    const CorrelativeResult b = correlative_match_2d(scan, raster_bnb, guess);
+    ASSERT_TRUE(a.found && b.found);
+    EXPECT_NEAR(a.score, b.score, 1e-9) << "trial " << trial;
+    EXPECT_LT((a.T_map_scan.translation() - b.T_map_scan.translation()).norm(), 1e-9) << "trial " << trial;
+    EXPECT_NEAR(yaw_of(a.T_map_scan), yaw_of(b.T_map_scan), 1e-9) << "trial " << trial;
+    EXPECT_LT(b.poses_scored * 20, a.poses_scored) << "trial " << trial;
+  }
+}
+
 TEST(Correlative2D, EmptyInputsAndBadOptions) {
   const LikelihoodGrid2D empty_map(PointCloud{}, CorrelativeOptions{});
   EXPECT_TRUE(empty_map.empty());

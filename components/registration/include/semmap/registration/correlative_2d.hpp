@@ -1,9 +1,15 @@
 #pragma once
-// Correlative scan matching in 2D (Olson, ICRA 2009): an exhaustive search over (x, y, yaw) in a
-// window around a guess, scoring each pose by the summed likelihood of the transformed scan
-// points in a blurred raster of the map. No basin to fall out of, so it rescues registrations whose
-// initial guess is a whole scan's motion off (sparse 2D laser logs without wheel odometry); the
-// result is then refined by D2D-NDT. Planar: z, roll and pitch of the guess are kept.
+// Correlative scan matching in 2D (Olson, ICRA 2009): the best pose over (x, y, yaw) in a window
+// around a guess, scoring each pose by the summed likelihood of the transformed scan points in a
+// blurred raster of the map. No basin to fall out of, so it rescues registrations whose initial
+// guess is a whole scan's motion off (sparse 2D laser logs without wheel odometry); the result is
+// then refined by D2D-NDT. Planar: z, roll and pitch of the guess are kept.
+//
+// The search is exact: branch and bound over translations (Olson 2009 §IV; Hess et al., ICRA 2016,
+// Cartographer's fast correlative matcher) with upper bounds from max-pooled copies of the raster,
+// so it finds the same optimum as scoring every pose of the window (branch_and_bound = false, the
+// reference the tests compare against) at a fraction of the cost, which is what lets the window be
+// wide enough for logs that keep a scan per metre and turn 80 degrees between two scans.
 
 #include <optional>
 #include <vector>
@@ -21,9 +27,14 @@ struct CorrelativeOptions {
   double window_xy_m = 1.5;         // m, half-width of the translation search
   double window_yaw_rad = 0.8;      // rad, half-width of the yaw search (~45 deg)
   double yaw_step_rad = 0.0175;     // rad (1 deg)
-  // Penalty per point for leaving the guess, at the window's edge (unitless, of a point's maximum
-  // likelihood 1): breaks ties in favour of the guess along corridors.
+  // Penalty per point for leaving the guess (unitless, of a point's maximum likelihood 1), reached
+  // penalty_distance_m or penalty_yaw_rad away from it and growing with the square of the distance:
+  // breaks ties in favour of the guess along corridors. Its scales are not the window's, so a wider
+  // window does not weaken it.
   double guess_penalty = 0.05;
+  double penalty_distance_m = 1.5;  // m
+  double penalty_yaw_rad = 0.8;     // rad
+  bool branch_and_bound = true;     // false: score every pose of the window (same optimum, slower)
   std::optional<OptionError> Validate() const;
 };
 
@@ -39,16 +50,23 @@ class LikelihoodGrid2D {
 
  private:
   friend struct CorrelativeSearch;
+  void build_pyramid();
   CorrelativeOptions options_;
   Eigen::Vector2d origin_m_ = Eigen::Vector2d::Zero();  // corner of cell (0, 0)
   int width_ = 0, height_ = 0;
   std::vector<float> likelihood_;  // row-major, row = y
+  // For branch and bound: level k holds, for each block of 2^k x 2^k cells, the largest likelihood
+  // in it, indexed by the block's lowest cell; padded by pyramid_pad_ cells below x and y so that
+  // blocks that start outside the raster but reach into it are represented too.
+  std::vector<std::vector<float>> pyramid_;
+  int pyramid_pad_ = 0;
 };
 
 struct CorrelativeResult {
   Eigen::Isometry3d T_map_scan = Eigen::Isometry3d::Identity();
   double score = 0.0;  // mean likelihood per point at the best pose, in [0, 1]
   bool found = false;  // false: no point or an empty map
+  std::size_t poses_scored = 0;  // full scores computed (the exhaustive search scores every pose)
 };
 
 // Best pose of `scan` (sensor frame) in the map raster within the window around the guess.
