@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
@@ -125,9 +126,13 @@ class LineParser {
     return T;
   }
 
-  // The upper triangle, row-major, mirrored: the file cannot state an asymmetric matrix.
+  // The upper triangle, row-major, mirrored: the file cannot state an asymmetric matrix. An
+  // indefinite matrix whose translation and rotation blocks are each positive semi-definite (SE-Sync's
+  // cubicle) is read as SE-Sync reads it: the blocks kept, the cross terms between them set to 0;
+  // *cross_dropped says so. A PSD matrix is kept exactly as written.
   template <int N>
-  Eigen::Matrix<double, N, N> information(std::size_t first, const std::vector<std::string>& names) const {
+  Eigen::Matrix<double, N, N> information(std::size_t first, const std::vector<std::string>& names,
+                                          bool* cross_dropped) const {
     Eigen::Matrix<double, N, N> info;
     std::size_t k = first;
     for (int r = 0; r < N; ++r) {
@@ -145,26 +150,49 @@ class LineParser {
              " = " + std::string(fields_[first + static_cast<std::size_t>(r * N - r * (r - 1) / 2)]));
       }
     }
-    expect_positive_semidefinite<N>(info);
+    *cross_dropped = false;
+    const std::optional<double> whole = negative_eigenvalue<N>(info);
+    if (!whole) return info;
+    // SE2: translation (x, y) and theta; SE3: translation (x, y, z) and rotation (qx, qy, qz).
+    constexpr int kTranslation = N == 3 ? 2 : 3;
+    constexpr int kRotation = N - kTranslation;
+    const char* const translation_names = N == 3 ? "I11 I12 I22" : "I11 .. I33";
+    const char* const rotation_names = N == 3 ? "I33" : "I44 .. I66";
+    if (const auto t = negative_eigenvalue<kTranslation>(info.template topLeftCorner<kTranslation, kTranslation>())) {
+      fail_indefinite(*whole, "its translation block (" + std::string(translation_names) + ")", *t);
+    }
+    if (const auto r = negative_eigenvalue<kRotation>(info.template bottomRightCorner<kRotation, kRotation>())) {
+      fail_indefinite(*whole, "its rotation block (" + std::string(rotation_names) + ")", *r);
+    }
+    info.template topRightCorner<kTranslation, kRotation>().setZero();
+    info.template bottomLeftCorner<kRotation, kTranslation>().setZero();
+    *cross_dropped = true;
     return info;
   }
 
  private:
-  template <int N>
-  void expect_positive_semidefinite(const Eigen::Matrix<double, N, N>& info) const {
+  [[noreturn]] void fail_indefinite(double whole, const std::string& block, double block_eigenvalue) const {
+    char reason[192];
+    std::snprintf(reason, sizeof(reason),
+                  "information matrix is not positive semi-definite (smallest eigenvalue %g), nor is %s (smallest "
+                  "eigenvalue %g)",
+                  whole, block.c_str(), block_eigenvalue);
+    fail(reason);
+  }
+
+  // The smallest eigenvalue when the matrix is not positive semi-definite, else nullopt.
+  template <int M>
+  static std::optional<double> negative_eigenvalue(const Eigen::Matrix<double, M, M>& info) {
     // Scaled to entries in [-1, 1] so that huge values cannot overflow the factorisations.
     const double scale = info.cwiseAbs().maxCoeff();
-    if (scale == 0.0) return;
-    const Eigen::Matrix<double, N, N> unit = info / scale;
-    if (Eigen::LLT<Eigen::Matrix<double, N, N>>(unit).info() == Eigen::Success) return;  // definite: the usual case
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> eig(unit, Eigen::EigenvaluesOnly);
+    if (scale == 0.0) return std::nullopt;
+    const Eigen::Matrix<double, M, M> unit = info / scale;
+    if (Eigen::LLT<Eigen::Matrix<double, M, M>>(unit).info() == Eigen::Success) return std::nullopt;  // definite: the usual case
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, M, M>> eig(unit, Eigen::EigenvaluesOnly);
     const double smallest = eig.eigenvalues().minCoeff();
     // Datasets print ~6 significant digits, so a singular matrix may come out a little negative.
-    if (smallest >= -1e-6 * eig.eigenvalues().cwiseAbs().maxCoeff()) return;
-    char reason[128];
-    std::snprintf(reason, sizeof(reason), "information matrix is not positive semi-definite (smallest eigenvalue %g)",
-                  smallest * scale);
-    fail(reason);
+    if (smallest >= -1e-6 * eig.eigenvalues().cwiseAbs().maxCoeff()) return std::nullopt;
+    return smallest * scale;
   }
 
   const std::string& file_;
@@ -191,6 +219,7 @@ PoseGraph parse_g2o(const std::string& text, const std::string& file, const Reso
   std::vector<std::pair<int, std::size_t>> fixes;  // id, line
   std::size_t kind_line = 0;                       // of the first element, which sets the kind
   std::string kind_tag;
+  std::size_t cross_dropped_edges = 0, cross_dropped_first_line = 0;  // for the one warning of the file
 
   std::vector<std::string_view> fields;
   std::size_t line_no = 0;
@@ -255,11 +284,13 @@ PoseGraph parse_g2o(const std::string& text, const std::string& file, const Reso
     edge.to = p.id(2, "j");
     if (edge.from == edge.to) p.fail("edge connects vertex " + std::to_string(edge.from) + " to itself");
     edge.T_from_to = p.pose(3, names, se2);
+    bool cross_dropped = false;
     if (se2) {
-      edge.information = p.information<3>(6, names);
+      edge.information = p.information<3>(6, names, &cross_dropped);
     } else {
-      edge.information = p.information<6>(10, names);
+      edge.information = p.information<6>(10, names, &cross_dropped);
     }
+    if (cross_dropped && cross_dropped_edges++ == 0) cross_dropped_first_line = line_no;
     for (const int id : {edge.from, edge.to}) {
       if (seen.find(id) == seen.end()) {
         VertexSeen v;
@@ -278,6 +309,16 @@ PoseGraph parse_g2o(const std::string& text, const std::string& file, const Reso
       throw ParseError(file, fix_line, "FIX of vertex " + std::to_string(id) + ", which no vertex or edge names");
     }
     it->second.vertex.fixed = true;
+  }
+  if (cross_dropped_edges > 0) {
+    const bool planar = graph.kind == PoseGraph::Kind::kSE2;
+    graph.edges_with_cross_information_dropped = cross_dropped_edges;
+    graph.warnings.push_back(
+        file + ":" + std::to_string(cross_dropped_first_line) + ": " + std::to_string(cross_dropped_edges) + " of " +
+        std::to_string(graph.edges.size()) + " edges (the first on this line) have an information matrix that is " +
+        "not positive semi-definite while its translation and rotation blocks are; read as SE-Sync reads them: " +
+        "those blocks kept, the translation-rotation cross terms (" + (planar ? "I13 I23" : "I14 .. I36") +
+        ") dropped (set to 0)");
   }
   graph.vertices.reserve(seen.size());
   for (const auto& entry : seen) graph.vertices.push_back(entry.second.vertex);

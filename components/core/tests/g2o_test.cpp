@@ -178,6 +178,56 @@ TEST(G2o, ReadsValuesIntoTheirPlaces) {
   EXPECT_TRUE(fixed.vertices[0].fixed && fixed.vertices[1].fixed);
 }
 
+// SE-Sync's cubicle: 6x6 information matrices that are indefinite as a whole although their
+// translation block (x y z) and rotation block (qx qy qz) are each positive semi-definite. Here
+// I11 = I44 = 10 with the cross term I14 = 20: the (x, qx) pair has eigenvalues 30 and -10.
+TEST(G2o, IndefiniteInformationWithPsdBlocksIsReadAsSeSyncDoesWithOneWarning) {
+  const std::string psd_row1 = " 10 0 0 1 0 0";    // I11 .. I16: a small cross term, PSD as a whole
+  const std::string bad_row1 = " 10 0 0 20 0 0";   // I14 = 20: indefinite
+  const std::string rest = " 10 0 0 0 0  10 0 0 0  10 0 0  10 0  10\n";  // I22 .. I66: diagonal 10
+  const std::string edge = "EDGE_SE3:QUAT ";
+  const std::string text = "# cubicle-like\nVERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n" + edge +
+                           "0 1 1 0 0 0 0 0 1" + psd_row1 + rest + edge + "1 2 1 0 0 0 0 0 1" + bad_row1 + rest +
+                           edge + "2 3 1 0 0 0 0 0 1" + bad_row1 + rest;
+  const PoseGraph g = parse_g2o(text, "cubicle.g2o");
+  ASSERT_EQ(g.edges.size(), 3u);
+  EXPECT_EQ(g.edges_with_cross_information_dropped, 2u);
+  ASSERT_EQ(g.warnings.size(), 1u);  // one for the file, not one per edge
+  EXPECT_EQ(g.warnings[0],
+            "cubicle.g2o:5: 2 of 3 edges (the first on this line) have an information matrix that is not positive "
+            "semi-definite while its translation and rotation blocks are; read as SE-Sync reads them: those blocks "
+            "kept, the translation-rotation cross terms (I14 .. I36) dropped (set to 0)");
+  // A PSD matrix is kept exactly as written, cross term included.
+  EXPECT_EQ(g.edges[0].information(0, 3), 1.0);
+  EXPECT_EQ(g.edges[0].information(3, 0), 1.0);
+  const Eigen::Matrix<double, 6, 6> expected = 10 * Eigen::Matrix<double, 6, 6>::Identity();
+  for (const std::size_t k : {1u, 2u}) EXPECT_EQ(Eigen::MatrixXd(g.edges[k].information), Eigen::MatrixXd(expected)) << k;
+
+  // EDGE_SE2: the translation block (I11 I12 I22) and I33 kept, I13 and I23 dropped.
+  const PoseGraph g2 = parse_g2o("VERTEX_SE2 0 0 0 0\nEDGE_SE2 0 1 1 0 0 1 0.5 2 4 1 1\n", "c2.g2o");
+  ASSERT_EQ(g2.warnings.size(), 1u);
+  EXPECT_EQ(g2.warnings[0],
+            "c2.g2o:2: 1 of 1 edges (the first on this line) have an information matrix that is not positive "
+            "semi-definite while its translation and rotation blocks are; read as SE-Sync reads them: those blocks "
+            "kept, the translation-rotation cross terms (I13 I23) dropped (set to 0)");
+  Eigen::Matrix3d expected2;
+  expected2 << 1, 0.5, 0, 0.5, 4, 0, 0, 0, 1;
+  EXPECT_EQ(Eigen::Matrix3d(g2.edges[0].information), expected2);
+
+  // Files with PSD matrices get no warning.
+  EXPECT_TRUE(parse_g2o("EDGE_SE2 0 1 0 0 0 1 0 0 1 0 1\n", "d.g2o").warnings.empty());
+
+  // A translation or rotation block that is itself not PSD stays an error, naming file and line.
+  EXPECT_EQ(error_of("VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\n" + edge + "0 1 1 0 0 0 0 0 1" + bad_row1 +
+                     " 10 0 0 0 0  10 0 0 0  10 0 0  10 30  10\n"),
+            "g.g2o:2: information matrix is not positive semi-definite (smallest eigenvalue -20), nor is its "
+            "rotation block (I44 .. I66) (smallest eigenvalue -20)");
+  const std::string se2_error = error_of("EDGE_SE2 0 1 1 0 0 1 3 2 1 1 1\n");
+  EXPECT_EQ(se2_error.rfind("g.g2o:1: information matrix is not positive semi-definite", 0), 0u) << se2_error;
+  EXPECT_NE(se2_error.find(", nor is its translation block (I11 I12 I22) (smallest eigenvalue -2)"), std::string::npos)
+      << se2_error;
+}
+
 TEST(G2o, EdgesOnlyFileGivesVerticesWithoutEstimate) {
   const PoseGraph g = parse_g2o(
       "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 1 2 1 0 0 1 0 0 1 0 1\nEDGE_SE2 2 0 -2 0 0 1 0 0 1 0 1\n", "m.g2o");
@@ -236,11 +286,13 @@ TEST(G2o, RejectsBadLinesWithFileAndLine) {
   EXPECT_EQ(error_of(v2 + "EDGE_SE2 0 1 0 0 0 1 0 0 -1 0 1\n"),
             "g.g2o:2: information matrix has a negative diagonal entry: I22 = -1");
   EXPECT_EQ(error_of(v2 + "EDGE_SE2 0 1 0 0 0 1 2 0 1 0 1\n"),
-            "g.g2o:2: information matrix is not positive semi-definite (smallest eigenvalue -1)");
+            "g.g2o:2: information matrix is not positive semi-definite (smallest eigenvalue -1), nor is its "
+            "translation block (I11 I12 I22) (smallest eigenvalue -1)");
   EXPECT_EQ(error_of(v3 + "EDGE_SE3:QUAT 0 1 0 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 -4\n"),
             "g.g2o:2: information matrix has a negative diagonal entry: I66 = -4");
   EXPECT_EQ(error_of(v3 + "EDGE_SE3:QUAT 0 1 0 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 3 1\n"),
-            "g.g2o:2: information matrix is not positive semi-definite (smallest eigenvalue -2)");
+            "g.g2o:2: information matrix is not positive semi-definite (smallest eigenvalue -2), nor is its "
+            "rotation block (I44 .. I66) (smallest eigenvalue -2)");
   // Elements and kinds.
   EXPECT_EQ(error_of(v2 + "VERTEX_XY 5 1 2\n"),
             "g.g2o:2: unsupported element 'VERTEX_XY' (only VERTEX_SE2, EDGE_SE2, VERTEX_SE3:QUAT, EDGE_SE3:QUAT "
@@ -347,6 +399,9 @@ TEST(G2o, ReadsTheBenchmarkDatasets) {
     EXPECT_EQ(g.kind, f.kind);
     EXPECT_EQ(g.vertices.size(), f.vertices);
     EXPECT_EQ(g.edges.size(), f.edges);
+    // Every matrix is PSD as a whole: read exactly as written, no warning.
+    EXPECT_TRUE(g.warnings.empty()) << g.warnings.front();
+    EXPECT_EQ(g.edges_with_cross_information_dropped, 0u);
     std::size_t with_estimate = 0, fixed = 0;
     for (std::size_t k = 0; k < g.vertices.size(); ++k) {
       EXPECT_EQ(g.vertices[k].id, static_cast<int>(k));

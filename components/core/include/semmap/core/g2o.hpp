@@ -7,6 +7,7 @@
 //   FIX id [id ...]
 // Blank lines and lines starting with '#' are skipped; any other tag is rejected.
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -36,13 +37,22 @@ struct PoseGraph {
     int to = 0;
     Eigen::Isometry3d T_from_to = Eigen::Isometry3d::Identity();  // the measurement
     // Symmetric positive semi-definite. kSE2: 3x3 over (x, y, theta). kSE3: 6x6 over
-    // (x, y, z, qx, qy, qz), g2o's quaternion-vector parameterisation, kept as in the file.
+    // (x, y, z, qx, qy, qz), g2o's quaternion-vector parameterisation, kept as in the file (but
+    // see edges_with_cross_information_dropped).
     Eigen::MatrixXd information;
   };
 
   Kind kind = Kind::kSE2;
   std::vector<Vertex> vertices;  // sorted by id; ids are unique and non-negative
   std::vector<Edge> edges;       // in file order
+
+  // What the reader changed to read the file: one message per kind of change, not per element,
+  // "file:line: ..." with the first line concerned. The tools print them to stderr.
+  std::vector<std::string> warnings;
+  // Edges whose information matrix was indefinite while its translation block (x, y[, z]) and
+  // rotation block (theta, or qx qy qz) were each positive semi-definite (SE-Sync's cubicle):
+  // read as SE-Sync reads them, the two blocks kept and the cross terms between them set to 0.
+  std::size_t edges_with_cross_information_dropped = 0;
 
   // The vertex with this id, or nullptr.
   const Vertex* find(int id) const;
@@ -51,7 +61,9 @@ struct PoseGraph {
 // Throws ParseError with file and line for: an unsupported tag, a wrong number of fields, an id
 // that is not a non-negative integer, a value that is not a finite number, a duplicate vertex id,
 // an edge from a vertex to itself, a quaternion off unit length by more than 1e-3 (accepted ones
-// are normalised), an information matrix that is not positive semi-definite, a FIX of an id no
+// are normalised), an information matrix that is not positive semi-definite and whose translation
+// or rotation block is not either (one whose blocks are is read with a warning, see
+// edges_with_cross_information_dropped), a FIX of an id no
 // vertex or edge names, 2D and 3D elements in one file, or a file with no vertex or edge at all;
 // an information entry of magnitude above kG2oMaxInformation (its products overflow a double:
 // an optimiser would write inf poses); more vertices and edges than limits.max_elements. read_g2o
