@@ -5,7 +5,7 @@ semmap_target_defaults(semmap_test_harness)
 
 semmap_add_test(system_tests
   SOURCES system_test.cpp bad_input_test.cpp local_only_test.cpp offline_tools_test.cpp mapping_system_test.cpp occupancy_tool_test.cpp
-          shelves_tool_test.cpp declutter_tool_test.cpp flow_tool_test.cpp storage_tool_test.cpp
+          shelves_tool_test.cpp declutter_tool_test.cpp flow_tool_test.cpp storage_tool_test.cpp eval_trajectory_tool_test.cpp
   LIBS semmap_test_harness semmap::core semmap::sim semmap::mapping semmap::flow nlohmann_json::nlohmann_json
   LABELS system
   TIMEOUT 180

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
       semmap::tools::add_register(app),
       semmap::tools::add_optimize(app),
       semmap::tools::add_occupancy(app),
+      semmap::tools::add_eval_trajectory(app),
       semmap::tools::add_shelves(app),
       semmap::tools::add_eval_shelves(app),
       semmap::tools::add_storage(app),

@@ -28,6 +28,7 @@ Tool add_register(CLI::App& app);
 Tool add_optimize(CLI::App& app);
 Tool add_occupancy(CLI::App& app);
 Tool add_eval_shelves(CLI::App& app);
+Tool add_eval_trajectory(CLI::App& app);
 Tool add_shelves(CLI::App& app);
 Tool add_storage(CLI::App& app);
 Tool add_eval_storage(CLI::App& app);
