@@ -267,6 +267,30 @@ TEST(OfflineToolsOptimize, HumanOutputNamesBothCosts) {
   fs::remove_all(dir);
 }
 
+TEST(OfflineToolsOptimize, CubicleLikeInformationIsReadWithOneWarningOnStderr) {
+  // Two edges whose 6x6 information is indefinite (I11 = I44 = 10, cross term I14 = 20) while the
+  // translation and rotation blocks are PSD: optimised as SE-Sync reads them; optimize and info say so.
+  const std::string dir = make_temp_dir("optimize_cubicle");
+  const std::string rest = " 0 0 10 0 0 0 0 10 0 0 0 10 0 0 10 0 10\n";
+  write_file(dir + "/in.g2o", "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 1.1 0 0 0 0 0 1\n"
+                              "VERTEX_SE3:QUAT 2 1 0.9 0 0 0 0 1\nFIX 0\n"
+                              "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 10 0 0 20" + rest +
+                              "EDGE_SE3:QUAT 1 2 0 1 0 0 0 0 1 10 0 0 20" + rest +
+                              "EDGE_SE3:QUAT 2 0 -1 -1 0 0 0 0 1 10 0 0 0" + rest);
+  const ToolRun run = run_semmap({"optimize", dir + "/in.g2o", "--out", dir + "/out.g2o", "--json"}, dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string warning = "warning: " + dir + "/in.g2o:5: 2 of 3 edges (the first on this line)";
+  EXPECT_NE(run.err.find("semmap optimize: " + warning), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("cross terms (I14 .. I36) dropped"), std::string::npos) << run.err;
+  EXPECT_LT(nlohmann::json::parse(run.out).at("final_cost").get<double>(), 1e-12);
+  const ToolRun info = run_semmap({"info", dir + "/in.g2o"}, dir);
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.err.find("semmap info: " + warning), std::string::npos) << info.err;
+  EXPECT_NE(info.out.find("3D pose graph, 3 vertices (1 fixed, 0 without estimate), 3 edges"), std::string::npos)
+      << info.out;
+  fs::remove_all(dir);
+}
+
 TEST(OfflineToolsOptimize, Optimises3DLoop) {
   const std::string dir = make_temp_dir("optimize_3d");
   // Six poses on a rising, turning path; noisy odometry (1 cm, ~0.3 deg), exact loop closure 5 -> 0.

@@ -1,8 +1,9 @@
-// semmap info: a one-paragraph summary of a point cloud or a trajectory file.
+// semmap info: a one-paragraph summary of a point cloud, a trajectory or a pose-graph file.
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 
+#include "semmap/core/g2o.hpp"
 #include "semmap/core/kitti.hpp"
 #include "semmap/core/pcd.hpp"
 #include "semmap/core/ply.hpp"
@@ -45,14 +46,27 @@ int info(const std::string& path) {
     std::cout << "\n";
     return 0;
   }
-  std::cerr << "semmap info: " << path << ": unknown file kind (.pcd, .ply, .bin, .tum or .txt)\n";
+  if (ext == ".g2o") {
+    const semmap::PoseGraph g = semmap::read_g2o(path);
+    for (const std::string& warning : g.warnings) std::cerr << "semmap info: warning: " << warning << "\n";
+    std::size_t fixed = 0, without_estimate = 0;
+    for (const auto& v : g.vertices) {
+      fixed += v.fixed ? 1 : 0;
+      without_estimate += v.has_estimate ? 0 : 1;
+    }
+    std::cout << path << ": " << (g.kind == semmap::PoseGraph::Kind::kSE2 ? "2D" : "3D") << " pose graph, "
+              << g.vertices.size() << " vertices (" << fixed << " fixed, " << without_estimate << " without estimate), "
+              << g.edges.size() << " edges\n";
+    return 0;
+  }
+  std::cerr << "semmap info: " << path << ": unknown file kind (.pcd, .ply, .bin, .tum, .txt or .g2o)\n";
   return 2;
 }
 
 }  // namespace
 
 Tool add_info(CLI::App& app) {
-  auto* command = app.add_subcommand("info", "summarise a point cloud (.pcd, .ply, KITTI .bin) or a TUM trajectory");
+  auto* command = app.add_subcommand("info", "summarise a point cloud (.pcd, .ply, KITTI .bin), a TUM trajectory or a g2o pose graph");
   auto path = std::make_shared<std::string>();
   command->add_option("file", *path, "the file")->required();
   return {command, [=] { return info(*path); }};

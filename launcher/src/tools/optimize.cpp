@@ -62,6 +62,7 @@ int run_optimize(const OptimizeArgs& args) {
     std::cerr << me << e.what() << "\n";
     return 2;
   }
+  for (const std::string& warning : graph.warnings) std::cerr << me << "warning: " << warning << "\n";
   try {
     pose_graph::check_pose_graph(graph);  // before the progress line: reject a bad graph at once
   } catch (const std::invalid_argument& e) {
