@@ -109,14 +109,29 @@ Odometry2D parse_odom(const std::vector<std::string_view>& f, const LineParser& 
   return odom;
 }
 
-// Parses a log line by line, so that a gzip stream need not be held whole: only the parsed
-// messages grow, and their count is bounded.
+// Heap bytes of one allocation of `bytes` (glibc's chunk: 8 bytes of header, 16-byte aligned, at
+// least 32), so that the parsed log is charged what it really takes.
+std::uint64_t heap_block_bytes(std::uint64_t bytes) {
+  return bytes == 0 ? 0 : std::max<std::uint64_t>(32, (bytes + 8 + 15) / 16 * 16);
+}
+
+std::uint64_t string_heap_bytes(std::string_view s) {
+  constexpr std::size_t kInlineChars = 15;  // libstdc++'s short-string buffer
+  return s.size() <= kInlineChars ? 0 : heap_block_bytes(s.size() + 1);
+}
+
+// Parses a log line by line, so that a gzip stream need not be held whole. What the parsed log
+// holds is bounded too: a dense FLASER line of 32 bytes parses to ~170 bytes, so a text within
+// max_decompressed_bytes could still parse to several times that. Every message is charged its
+// slot (with the vector's growth, old and new blocks both live while it moves), its ranges and
+// its host before it is kept.
 class LogBuilder {
  public:
   LogBuilder(const std::string& file, const ResourceLimits& limits) : file_(file), limits_(limits) {}
 
   void add_line(std::string_view line) {
     ++line_no_;
+    check_line_length(line.size(), line_no_);
     split_words(line, words_);
     if (words_.empty() || words_[0].front() == '#') return;
     if (words_[0] == "FLASER" || words_[0] == "ODOM") {
@@ -126,11 +141,24 @@ class LogBuilder {
       }
     }
     if (words_[0] == "FLASER") {
-      log_.front_scans.push_back(parse_flaser(words_, LineParser(file_, line_no_, "FLASER")));
+      LaserScan2D scan = parse_flaser(words_, LineParser(file_, line_no_, "FLASER"));
+      make_room(log_.front_scans, heap_block_bytes(scan.ranges_m.capacity() * sizeof(float)) + string_heap_bytes(scan.host));
+      log_.front_scans.push_back(std::move(scan));
     } else if (words_[0] == "ODOM") {
-      log_.odometry.push_back(parse_odom(words_, LineParser(file_, line_no_, "ODOM")));
+      Odometry2D odom = parse_odom(words_, LineParser(file_, line_no_, "ODOM"));
+      make_room(log_.odometry, string_heap_bytes(odom.host));
+      log_.odometry.push_back(std::move(odom));
     } else {
-      ++log_.skipped_messages[std::string(words_[0])];
+      std::string kind(words_[0]);
+      const auto known = log_.skipped_messages.find(kind);
+      if (known != log_.skipped_messages.end()) {
+        ++known->second;
+      } else {
+        // A map node: three pointers and a colour, then the key and the count.
+        constexpr std::uint64_t kNodeBytes = 4 * sizeof(void*) + sizeof(std::pair<const std::string, std::size_t>);
+        charge(heap_block_bytes(kNodeBytes) + string_heap_bytes(kind));
+        log_.skipped_messages.emplace(std::move(kind), 1);
+      }
     }
   }
 
@@ -143,14 +171,51 @@ class LogBuilder {
     return text;
   }
 
+  // A line still being assembled from inflate blocks is refused as soon as it is too long, not
+  // once its newline arrives (it may never).
+  void check_partial_line(std::size_t bytes) const { check_line_length(bytes, line_no_ + 1); }
+
   CarmenLog take() { return std::move(log_); }
 
  private:
+  void check_line_length(std::size_t bytes, std::size_t line_no) const {
+    if (bytes > kCarmenMaxLineBytes) {
+      throw ParseError(file_, line_no, "a line longer than " + std::to_string(kCarmenMaxLineBytes) + " bytes");
+    }
+  }
+
+  void charge(std::uint64_t bytes) {
+    if (bytes > limits_.max_decompressed_bytes - std::min(held_bytes_, limits_.max_decompressed_bytes)) {
+      throw ParseError(file_, line_no_, "the parsed messages would take more than the limit max_decompressed_bytes = " +
+                                            std::to_string(limits_.max_decompressed_bytes) + " bytes of memory");
+    }
+    held_bytes_ += bytes;
+  }
+
+  // Charges a message's heap, and the vector's growth when it is full, before the message is kept;
+  // grows the vector itself so that the charge is what it allocates.
+  template <class T>
+  void make_room(std::vector<T>& messages, std::uint64_t message_heap_bytes) {
+    if (messages.size() < messages.capacity()) {
+      charge(message_heap_bytes);
+      return;
+    }
+    const std::size_t old_capacity = messages.capacity();
+    const std::size_t new_capacity = std::max<std::size_t>(64, 2 * old_capacity);
+    const std::uint64_t old_block = old_capacity == 0 ? 0 : heap_block_bytes(old_capacity * sizeof(T));
+    const std::uint64_t new_block = heap_block_bytes(new_capacity * sizeof(T));
+    // held_bytes_ has the old block: charged with the new one, both live while the messages move.
+    charge(message_heap_bytes + new_block);
+    messages.reserve(new_capacity);
+    held_bytes_ -= old_block;
+  }
+
   const std::string& file_;
   const ResourceLimits& limits_;
   CarmenLog log_;
   std::vector<std::string_view> words_;
   std::size_t line_no_ = 0;
+  std::uint64_t held_bytes_ = 0;  // what log_ holds on the heap, as charged
 };
 
 // Inflates a whole gzip file (several members are allowed, as gzip itself allows) through fixed-size
@@ -194,6 +259,7 @@ CarmenLog parse_gzip(std::string_view compressed, const std::string& path, const
     if (!partial_line.empty()) {
       const std::size_t eol = block.find('\n');
       partial_line.append(block.substr(0, eol));
+      builder.check_partial_line(partial_line.size());
       if (eol == std::string_view::npos) {
         block = {};
       } else {
@@ -203,6 +269,7 @@ CarmenLog parse_gzip(std::string_view compressed, const std::string& path, const
       }
     }
     partial_line.append(builder.add_complete_lines(block));
+    builder.check_partial_line(partial_line.size());
     if (rc == Z_STREAM_END) {
       member_complete = true;
     } else if (rc == Z_OK || (rc == Z_BUF_ERROR && zs.avail_in == 0)) {

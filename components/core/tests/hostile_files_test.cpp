@@ -247,8 +247,9 @@ std::string repeated(const std::string& line, std::size_t bytes) {
 }
 
 TEST_F(HostileFiles, CarmenGzipBombStopsAtMaxDecompressedBytes) {
-  // 8 MiB of ODOM lines in a few KiB of gzip; the limit is set to 1 MiB.
-  const std::string path = write("bomb.gz", gzip(repeated("ODOM 0 0 0 0 0 0 0 h 0\n", 8u << 20)));
+  // 8 MiB of comment lines in a few KiB of gzip; the limit is set to 1 MiB. Comments parse to
+  // nothing, so the text's limit is what stops them (dense messages: the next test).
+  const std::string path = write("bomb.gz", gzip(repeated("# 0 0 0 0 0 0 0 h 0\n", 8u << 20)));
   ResourceLimits limits;
   limits.max_decompressed_bytes = 1u << 20;
   expect_refused(path, [&] { read_carmen(path, limits); },
@@ -265,6 +266,60 @@ TEST_F(HostileFiles, CarmenGzipIsParsedAsItInflatesAndRowsAreBounded) {
   limits.max_elements = 1000;
   expect_refused(path, [&] { read_carmen(path, limits); },
                  ":1001: more than the limit max_elements = 1000 FLASER and ODOM messages");
+}
+
+// A gzip file of `members` identical members, each `text` deflated: a bomb of members * text.size()
+// bytes written in the time of one deflate.
+void write_gzip_members(const std::string& path, const std::string& text, int members) {
+  const std::string member = gzip(text);
+  std::ofstream out(path, std::ios::binary);
+  for (int i = 0; i < members; ++i) out << member;
+}
+
+TEST_F(HostileFiles, CarmenGzipBombOfDenseFlaserLinesIsBoundedByWhatItParsesTo) {
+  // The red-team's bomb, scaled down: 32-byte FLASER lines parse to ~170 bytes each (the 1 GiB
+  // version took 9.7 GB before). 30 MiB of text stays under the 32 MiB limit, so bounding the text
+  // alone let the log grow to ~250 MB; now the parsed messages are charged against the limit.
+  constexpr std::size_t kTextBytes = 30u << 20;
+  const std::string line = "FLASER 2 0 0 0 0 0 0 0 0 0 h 0\n";
+  const std::string block = repeated(line, (1u << 20) / line.size() * line.size());
+  const std::string path = (dir_ / "dense.log.gz").string();
+  write_gzip_members(path, block, static_cast<int>(kTextBytes / block.size()));
+  ASSERT_LT(fs::file_size(path), 1u << 20);
+  ResourceLimits limits;
+  limits.max_decompressed_bytes = 32u << 20;
+  const ChildOutcome outcome = run_in_child([&] { read_carmen(path, limits); });
+  ASSERT_TRUE(outcome.threw()) << "exit " << outcome.exit_code << " (killed: " << !outcome.exited << ")";
+  EXPECT_EQ(outcome.message.rfind(path + ":", 0), 0u) << outcome.message;
+  EXPECT_NE(outcome.message.find(": the parsed messages would take more than the limit max_decompressed_bytes = "
+                                 "33554432 bytes of memory"),
+            std::string::npos)
+      << outcome.message;
+  EXPECT_LT(outcome.wall_s, 5.0);
+  // The child starts with the test's own few MB; the log may hold 32 MiB (plus allocator slack and,
+  // under ASan, its redzones and quarantine).
+  EXPECT_LT(outcome.peak_rss_mb(), 120.0) << outcome.message;
+  std::printf("[ measured ] %s: refused in %.3f s, peak RSS %.0f MB\n", fs::path(path).filename().c_str(), outcome.wall_s,
+              outcome.peak_rss_mb());
+}
+
+TEST_F(HostileFiles, CarmenLineWithoutEndIsRefusedOnceTooLong) {
+  const std::string path = (dir_ / "one_line.log.gz").string();
+  write_gzip_members(path, std::string(1u << 20, '0'), 4);  // 4 MiB, not one newline
+  expect_refused(path, [&] { read_carmen(path); }, ":1: a line longer than 1048576 bytes");
+  const std::string plain = write("long.log", "ODOM" + std::string(kCarmenMaxLineBytes, ' ') + "\n");
+  expect_refused(plain, [&] { read_carmen(plain); }, ":1: a line longer than 1048576 bytes");
+}
+
+TEST_F(HostileFiles, CarmenSkippedKindsAreChargedToo) {
+  // 100k distinct message kinds (skipped, counted by kind) of 8 bytes a line: ~100 bytes each.
+  std::string text;
+  for (int i = 0; i < 100000; ++i) text += "K" + std::to_string(1000000 + i) + "\n";
+  const std::string path = write("kinds.log", text);
+  ResourceLimits limits;
+  limits.max_decompressed_bytes = 1u << 20;
+  expect_refused(path, [&] { read_carmen(path, limits); }, "more than the limit max_decompressed_bytes = 1048576 bytes of memory");
+  EXPECT_EQ(read_carmen(path).skipped_messages.size(), 100000u);
 }
 
 // ---------------------------------------------------------------- images

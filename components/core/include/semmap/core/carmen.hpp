@@ -57,18 +57,25 @@ double carmen_flaser_angle_increment_rad(std::size_t num_readings);
 // Limits on FLASER's count (a SICK has at most 401 beams; more is a corrupt line).
 inline constexpr std::size_t kCarmenMinReadings = 2;
 inline constexpr std::size_t kCarmenMaxReadings = 10000;
+// The longest line read (10000 readings of 25 characters fit four times over); a longer one is
+// refused before it is split, so a gzip stream without newlines cannot grow one line for ever.
+inline constexpr std::size_t kCarmenMaxLineBytes = 1u << 20;
 
 // Throws ParseError with file and line for a FLASER or ODOM line with the wrong number of fields, a
 // count outside [kCarmenMinReadings, kCarmenMaxReadings], a value that is not a finite number, or a
-// negative range, or more FLASER and ODOM messages than limits.max_elements. Lines of other kinds
-// are not checked.
+// negative range, a line longer than kCarmenMaxLineBytes, more FLASER and ODOM messages than
+// limits.max_elements, or parsed messages (with their ranges, hosts and the skipped kinds) that
+// would take more than limits.max_decompressed_bytes of memory: a dense FLASER line of 32 bytes
+// parses to ~170, so bounding the text alone does not bound the log. Lines of other kinds are not
+// checked.
 CarmenLog parse_carmen(const std::string& text, const std::string& name_for_errors,
                        const ResourceLimits& limits = default_resource_limits());
 
 // Plain text, or gzip (recognised by its magic bytes, not the file name), parsed as it inflates so
 // that the text is never held whole. A corrupt or truncated gzip stream, or one inflating to more
 // than limits.max_decompressed_bytes, is a ParseError naming the file (line 0), as is a file that
-// is not regular or is larger than limits.max_file_bytes.
+// is not regular or is larger than limits.max_file_bytes. The parsed log is bounded as parse_carmen
+// says, so memory stays within about the file plus max_decompressed_bytes.
 CarmenLog read_carmen(const std::string& path, const ResourceLimits& limits = default_resource_limits());
 
 // Plain text: FLASER and ODOM lines, each list in its own order, interleaved by stamp as a merge
