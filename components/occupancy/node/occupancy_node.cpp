@@ -33,6 +33,8 @@ class OccupancyNode : public runtime::Component {
  public:
   void configure(const config::Node& params) override {
     read_occupancy_options(params, options_);
+    // Live, one keyframe far away (a bad pose, a foreign robot's) must not end the map.
+    options_.drop_keyframes_over_limit = true;
     publish_period_s_ = params.optional("publish_period_s", publish_period_s_);
     // A day at most: a larger period overflows the steady clock's duration (1e300 s did).
     params.check(require_in_range("publish_period_s", publish_period_s_, 0.0, 86400.0));
@@ -94,6 +96,10 @@ class OccupancyNode : public runtime::Component {
         place_waiting_keyframes();
         if (mapper_->keyframes() == 0) continue;
         const OccupancyUpdate update = mapper_->update();
+        for (const RejectedKeyframe& r : update.rejected) {
+          context_->drops->record(runtime::topics::kKeyframes.name, "a keyframe beyond the map's cell limit",
+                                  "keyframe " + std::to_string(r.stamp_ns) + " ns not mapped: " + r.reason);
+        }
         if (update.keyframes_inserted == 0) continue;
         keyframes_mapped_ = mapper_->keyframes();
         if (update.rebuilt) {

@@ -1,5 +1,6 @@
 #include "semmap/occupancy/occupancy_mapper.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -21,6 +22,31 @@ void add_to(ScanInsertStats& total, const ScanInsertStats& s) {
   total.cut_rays += s.cut_rays;
   total.voxels_hit += s.voxels_hit;
   total.voxels_missed += s.voxels_missed;
+}
+
+// Cells of the 2D grid over [lo, hi] widened by margin_m, as doubles before anything is allocated.
+struct GridExtent {
+  Eigen::Vector2d span_m;
+  double columns_x = 0.0, columns_y = 0.0;
+  double cells() const { return columns_x * columns_y; }
+};
+
+GridExtent grid_extent(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double margin_m, double resolution_m) {
+  GridExtent e;
+  e.span_m = (hi.array() + margin_m) - (lo.array() - margin_m);  // as the grid's bounds are widened
+  e.columns_x = std::ceil(e.span_m.x() / resolution_m) + 1.0;
+  e.columns_y = std::ceil(e.span_m.y() / resolution_m) + 1.0;
+  return e;
+}
+
+bool fits(const GridExtent& e, const ResourceLimits& limits) {
+  return e.cells() <= static_cast<double>(limits.max_grid_cells);  // false for NaN too
+}
+
+std::string too_large(const GridExtent& e, double resolution_m, const ResourceLimits& limits) {
+  return "the keyframes span " + format_number(e.span_m.x()) + " x " + format_number(e.span_m.y()) + " m: " +
+         format_number(e.columns_x) + " x " + format_number(e.columns_y) + " cells at resolution_m " +
+         format_number(resolution_m) + " m, more than the limit max_grid_cells = " + std::to_string(limits.max_grid_cells);
 }
 
 }  // namespace
@@ -57,7 +83,10 @@ void OccupancyMapper::add_keyframe(std::int64_t stamp_ns, PointCloud cloud_senso
   if (!cloud_sensor.sensor_origin.allFinite()) {
     throw std::invalid_argument("occupancy: keyframe " + std::to_string(stamp_ns) + " ns has a sensor origin that is not finite");
   }
-  keyframes_[stamp_ns] = Held{std::move(cloud_sensor), T_map_sensor, std::nullopt};
+  Held held;
+  held.cloud = std::move(cloud_sensor);
+  held.T_map_sensor = T_map_sensor;
+  keyframes_[stamp_ns] = std::move(held);
 }
 
 std::size_t OccupancyMapper::set_poses(const Trajectory& poses_map) {
@@ -103,6 +132,57 @@ Bounds3 OccupancyMapper::reach(const Held& k) const {
   return b;
 }
 
+void OccupancyMapper::update_reach_xy(Held& k) const {
+  if (k.T_map_sensor_reached && k.T_map_sensor_reached->matrix() == k.T_map_sensor.matrix()) return;
+  const Bounds3 b = reach(k);
+  k.reach_min_m = b.min_m.head<2>();
+  k.reach_max_m = b.max_m.head<2>();
+  k.T_map_sensor_reached = k.T_map_sensor;
+}
+
+bool OccupancyMapper::admit_keyframes(OccupancyUpdate& update) {
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector2d hi = -lo;
+  if (!options_.drop_keyframes_over_limit) {  // refused whole, naming the extent of them all
+    for (auto& [stamp, k] : keyframes_) {
+      update_reach_xy(k);
+      lo = lo.cwiseMin(k.reach_min_m);
+      hi = hi.cwiseMax(k.reach_max_m);
+    }
+    const GridExtent extent = grid_extent(lo, hi, options_.margin_m, options_.resolution_m);
+    if (!fits(extent, options_.limits)) {
+      throw MapTooLarge("occupancy: " + too_large(extent, options_.resolution_m, options_.limits),
+                        std::numeric_limits<std::size_t>::max());
+    }
+    return false;
+  }
+  std::vector<std::int64_t> over;
+  // The mapped keyframes first: a new one must not evict what the map already shows.
+  for (const bool traced : {true, false}) {
+    for (auto& [stamp, k] : keyframes_) {
+      if (k.T_map_sensor_traced.has_value() != traced) continue;
+      update_reach_xy(k);
+      const Eigen::Vector2d with_lo = lo.cwiseMin(k.reach_min_m), with_hi = hi.cwiseMax(k.reach_max_m);
+      const GridExtent extent = grid_extent(with_lo, with_hi, options_.margin_m, options_.resolution_m);
+      if (fits(extent, options_.limits)) {
+        lo = with_lo;
+        hi = with_hi;
+        continue;
+      }
+      update.rejected.push_back({stamp, too_large(extent, options_.resolution_m, options_.limits)});
+      over.push_back(stamp);
+    }
+  }
+  bool traced_dropped = false;
+  for (const std::int64_t stamp : over) {
+    traced_dropped = traced_dropped || keyframes_.at(stamp).T_map_sensor_traced.has_value();
+    keyframes_.erase(stamp);
+  }
+  std::sort(update.rejected.begin(), update.rejected.end(),
+            [](const RejectedKeyframe& a, const RejectedKeyframe& b) { return a.stamp_ns < b.stamp_ns; });
+  return traced_dropped;
+}
+
 bool OccupancyMapper::inside_grid(const Bounds3& b) const {
   if (!map_) return false;
   const Eigen::Vector3d lo = map_->origin_m();
@@ -112,7 +192,18 @@ bool OccupancyMapper::inside_grid(const Bounds3& b) const {
 }
 
 void OccupancyMapper::rebuild(OccupancyUpdate& update, double extra_margin_m) {
-  map_.reset();  // free the old grid before allocating the new one
+  // A refusal below (no floor, the floor's tiles, the voxels' memory) leaves the mapper as it was.
+  struct Restore {
+    OccupancyMapper& m;
+    bool planar;
+    std::optional<Floor> ground;
+    bool done = false;
+    ~Restore() {
+      if (done) return;
+      m.planar_ = planar;
+      m.ground_ = std::move(ground);
+    }
+  } restore{*this, planar_, ground_};
   planar_ = true;
   for (const auto& [stamp, k] : keyframes_) {
     if (std::abs((k.T_map_sensor * k.cloud.sensor_origin).z()) > kPlanarTolerance_m) planar_ = false;
@@ -150,21 +241,26 @@ void OccupancyMapper::rebuild(OccupancyUpdate& update, double extra_margin_m) {
     bounds.min_m = bounds.min_m.cwiseMin(b.min_m);
     bounds.max_m = bounds.max_m.cwiseMax(b.max_m);
   }
+  // admit_keyframes() checked the extent with margin_m; the growth margin only spares rebuilds,
+  // so it is left out where it alone would pass the limit.
+  if (!fits(grid_extent(bounds.min_m.head<2>(), bounds.max_m.head<2>(), options_.margin_m + extra_margin_m,
+                        options_.resolution_m),
+            options_.limits)) {
+    extra_margin_m = 0.0;
+  }
   const double margin = options_.margin_m + extra_margin_m;
-  bounds.min_m.head<2>().array() -= margin;
-  bounds.max_m.head<2>().array() += margin;
-  // The 2D grid the voxel columns make, as doubles before anything is allocated.
-  const double columns_x = std::ceil((bounds.max_m.x() - bounds.min_m.x()) / options_.resolution_m) + 1.0;
-  const double columns_y = std::ceil((bounds.max_m.y() - bounds.min_m.y()) / options_.resolution_m) + 1.0;
-  if (!(columns_x * columns_y <= static_cast<double>(options_.limits.max_grid_cells))) {
-    throw MapTooLarge("occupancy: the keyframes span " + format_number(bounds.max_m.x() - bounds.min_m.x()) + " x " +
-                          format_number(bounds.max_m.y() - bounds.min_m.y()) + " m: " + format_number(columns_x) + " x " +
-                          format_number(columns_y) + " cells at resolution_m " + format_number(options_.resolution_m) +
-                          " m, more than the limit max_grid_cells = " + std::to_string(options_.limits.max_grid_cells),
+  const GridExtent extent = grid_extent(bounds.min_m.head<2>(), bounds.max_m.head<2>(), margin, options_.resolution_m);
+  if (!fits(extent, options_.limits)) {
+    throw MapTooLarge("occupancy: " + too_large(extent, options_.resolution_m, options_.limits),
                       std::numeric_limits<std::size_t>::max());
   }
+  bounds.min_m.head<2>().array() -= margin;
+  bounds.max_m.head<2>().array() += margin;
   const auto max_bytes = static_cast<std::size_t>(options_.max_memory_mb * 1024.0 * 1024.0);
+  // The old grid is freed before the new one is allocated, but kept when the new one will be refused.
+  if (VoxelOccupancyMap::bytes_needed(bounds, options_.resolution_m) <= max_bytes) map_.reset();
   map_ = std::make_unique<VoxelOccupancyMap>(bounds, options_.resolution_m, options_.model, max_bytes);
+  restore.done = true;
   for (auto& [stamp, k] : keyframes_) {
     add_to(update.rays, map_->insert_scan(k.cloud, k.T_map_sensor));
     k.T_map_sensor_traced = k.T_map_sensor;
@@ -178,9 +274,15 @@ OccupancyUpdate OccupancyMapper::update() {
   const auto start = std::chrono::steady_clock::now();
   OccupancyUpdate update;
   if (keyframes_.empty()) return update;
-  bool rebuild_needed = !map_;
+  const bool traced_dropped = admit_keyframes(update);  // before anything below changes
+  if (keyframes_.empty()) return update;
+  bool rebuild_needed = !map_ || traced_dropped;
   double extra_margin_m = 0.0;
-  if (rebuild_needed) update.reason = "first keyframes";
+  if (!map_) {
+    update.reason = "first keyframes";
+  } else if (traced_dropped) {
+    update.reason = "a mapped keyframe moved beyond the cell limit and was dropped";
+  }
   std::size_t moved = 0;
   double largest_move_m = 0.0, largest_turn_rad = 0.0;
   for (const auto& [stamp, k] : keyframes_) {
@@ -200,7 +302,8 @@ OccupancyUpdate OccupancyMapper::update() {
   }
   if (!rebuild_needed) {
     for (const auto& [stamp, k] : keyframes_) {
-      if (!k.T_map_sensor_traced && !inside_grid(reach(k))) {
+      if (!k.T_map_sensor_traced && !inside_grid(Bounds3{{k.reach_min_m.x(), k.reach_min_m.y(), 0.0},
+                                                         {k.reach_max_m.x(), k.reach_max_m.y(), 0.0}})) {
         rebuild_needed = true;
         extra_margin_m = options_.grow_margin_m;
         update.reason = "keyframe at " + std::to_string(stamp) + " ns sees beyond the map";

@@ -203,20 +203,92 @@ TEST(OccupancyMapper, KeyframesFarApartAreRefusedNamingTheExtent) {
     EXPECT_NE(what.find(" cells at resolution_m 0.1 m, more than the limit max_grid_cells = 100000000"), std::string::npos)
         << what;
   }
-  // In 3D the floor's tiles are the first grid the extent sizes.
+  // In 3D too the extent is checked before the floor is estimated; the floor's own check on its
+  // tiles stays for points that no ray reaches.
   PointCloud floor;
   for (int i = 0; i < 400; ++i) floor.points.emplace_back(static_cast<float>(i % 20) * 0.2f, static_cast<float>(i / 20) * 0.2f, -1.0f);
   OccupancyMapper mapper(OccupancyOptions{});
   mapper.add_keyframe(0, floor, Eigen::Isometry3d::Identity());
   mapper.add_keyframe(1, floor, Eigen::Isometry3d(Eigen::Translation3d(100000.0, 100000.0, 0.0)));
+  EXPECT_THROW(mapper.update(), MapTooLarge);
+  std::vector<Eigen::Vector3d> far_apart;
+  for (const double offset_m : {0.0, 100000.0}) {
+    for (const Eigen::Vector3f& p : floor.points) far_apart.push_back(p.cast<double>() + Eigen::Vector3d(offset_m, offset_m, 0.0));
+  }
   try {
-    mapper.update();
-    FAIL() << "mapped 141 km";
+    estimate_floor(far_apart, GroundOptions{}, ResourceLimits{});
+    FAIL() << "a floor 141 km across";
   } catch (const std::length_error& e) {
     EXPECT_NE(std::string(e.what()).find("tiles of tile_m 5 m, more than the limit max_grid_cells = 100000000"),
               std::string::npos)
         << e.what();
   }
+}
+
+// A planar keyframe: a wall 3 m ahead of the scanner, 2 m wide, its points on cell centres.
+PointCloud wall_scan() {
+  PointCloud scan;
+  for (int i = -10; i < 10; ++i) scan.points.emplace_back(0.1f * static_cast<float>(i) + 0.05f, 3.05f, 0.0f);
+  return scan;
+}
+
+Eigen::Isometry3d at_xy(double x_m, double y_m) { return Eigen::Isometry3d(Eigen::Translation3d(x_m, y_m, 0.0)); }
+
+// Issue 18: a live node failed for good on one keyframe 141 km away; it now drops that keyframe.
+TEST(OccupancyMapper, AKeyframeBeyondTheCellLimitIsDroppedAndTheNextOnesAreStillMapped) {
+  OccupancyOptions options;
+  options.drop_keyframes_over_limit = true;
+  OccupancyMapper mapper(options);
+  // Keyframes in pairs from one place: one hit alone does not make a cell occupied.
+  mapper.add_keyframe(10, wall_scan(), at_xy(0.0, 0.0));
+  mapper.add_keyframe(11, wall_scan(), at_xy(0.0, 0.0));
+  ASSERT_EQ(mapper.update().keyframes_inserted, 2u);
+  const OccupancyGrid before = mapper.grid();
+
+  mapper.add_keyframe(20, wall_scan(), at_xy(100000.0, 100000.0));
+  const OccupancyUpdate far = mapper.update();
+  EXPECT_EQ(far.keyframes_inserted, 0u);
+  EXPECT_FALSE(far.rebuilt);
+  ASSERT_EQ(far.rejected.size(), 1u);
+  EXPECT_EQ(far.rejected[0].stamp_ns, 20);
+  EXPECT_EQ(far.rejected[0].reason.rfind("the keyframes span ", 0), 0u) << far.rejected[0].reason;
+  EXPECT_NE(far.rejected[0].reason.find("more than the limit max_grid_cells = 100000000"), std::string::npos)
+      << far.rejected[0].reason;
+  EXPECT_EQ(mapper.keyframes(), 2u);
+  const OccupancyGrid unchanged = mapper.grid();
+  EXPECT_EQ(unchanged.width, before.width);
+  EXPECT_EQ(unchanged.height, before.height);
+  EXPECT_EQ(unchanged.origin_x_m, before.origin_x_m);
+  EXPECT_EQ(unchanged.origin_y_m, before.origin_y_m);
+  EXPECT_EQ(unchanged.cells, before.cells);
+
+  mapper.add_keyframe(30, wall_scan(), at_xy(0.5, 0.0));
+  mapper.add_keyframe(31, wall_scan(), at_xy(0.5, 0.0));
+  const OccupancyUpdate next = mapper.update();
+  EXPECT_FALSE(next.rebuilt);
+  EXPECT_EQ(next.keyframes_inserted, 2u);
+  EXPECT_TRUE(next.rejected.empty());
+  const Trajectory held = mapper.keyframe_poses();
+  ASSERT_EQ(held.size(), 4u);
+  EXPECT_EQ(held[1].stamp_ns, 11);
+  EXPECT_EQ(held[2].stamp_ns, 30);
+  const OccupancyGrid after = mapper.grid();
+  const auto c = after.cell_at_m({1.45, 3.05});  // the second wall reaches 0.5 m further right
+  ASSERT_TRUE(c);
+  EXPECT_EQ(after.at(c->x(), c->y()), OccupancyGrid::kOccupied);
+  EXPECT_NE(before.at(c->x(), c->y()), OccupancyGrid::kOccupied);  // the same grid: no rebuild
+}
+
+TEST(OccupancyMapper, RefusingAKeyframeBeyondTheCellLimitLeavesTheMapAsItWas) {
+  OccupancyMapper mapper(OccupancyOptions{});  // offline: refuse, do not drop
+  mapper.add_keyframe(10, wall_scan(), at_xy(0.0, 0.0));
+  mapper.add_keyframe(11, wall_scan(), at_xy(0.0, 0.0));
+  mapper.update();
+  const OccupancyGrid before = mapper.grid();
+  mapper.add_keyframe(20, wall_scan(), at_xy(100000.0, 100000.0));
+  EXPECT_THROW(mapper.update(), MapTooLarge);
+  EXPECT_EQ(mapper.grid().cells, before.cells);
+  EXPECT_EQ(mapper.rebuilds(), 1u);
 }
 
 TEST(OccupancyOptions, ValidateNamesTheFieldAndSaysWhatIsWrong) {

@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "semmap/core/resource_limits.hpp"
 #include "semmap/core/occupancy_grid.hpp"
@@ -40,8 +41,19 @@ struct OccupancyOptions {
   // The largest 2D grid (cells in x-y: the voxel map's columns, the floor's tiles): keyframes far
   // apart are refused with the extent rather than a bad_alloc. Set by the caller (config limits).
   ResourceLimits limits;
+  // Checked in update() before anything changes. false: update() throws MapTooLarge (a map missing
+  // a keyframe would be a silent wrong result offline). true: a keyframe that would take the map
+  // past max_grid_cells is dropped and listed in OccupancyUpdate::rejected, the map unchanged by
+  // it (a live node goes on with the next keyframes).
+  bool drop_keyframes_over_limit = false;
 
   std::optional<OptionError> Validate() const;
+};
+
+// A keyframe update() dropped (drop_keyframes_over_limit), and why.
+struct RejectedKeyframe {
+  std::int64_t stamp_ns = 0;
+  std::string reason;  // the extent it would need, its cells and the limit
 };
 
 // What one update did (outcomes as data).
@@ -50,6 +62,7 @@ struct OccupancyUpdate {
   std::string reason;                 // why it rebuilt ("first keyframes", "loop closure moved ...")
   std::size_t keyframes_inserted = 0;
   ScanInsertStats rays;               // summed over the keyframes inserted
+  std::vector<RejectedKeyframe> rejected;  // dropped before anything changed, in stamp order
   double time_ms = 0.0;
 };
 
@@ -66,7 +79,11 @@ class OccupancyMapper {
   std::size_t set_poses(const Trajectory& poses_map);
 
   // Raytraces what is new, or rebuilds when a keyframe moved beyond the tolerance or saw beyond the
-  // grid. Throws MapTooLarge when the grid the keyframes need exceeds max_memory_mb.
+  // grid. The x-y extent is checked against limits.max_grid_cells first, before the map or the
+  // held keyframes change: MapTooLarge naming the extent of all keyframes, or with
+  // drop_keyframes_over_limit the keyframes already mapped are taken first, then the new ones in
+  // stamp order, and each that would take the grid past the limit is dropped. Throws MapTooLarge
+  // when the voxel map would exceed max_memory_mb (the old map then stays).
   OccupancyUpdate update();
 
   // The 2D map of the band (empty grid before the first update with keyframes).
@@ -83,11 +100,20 @@ class OccupancyMapper {
  private:
   struct Held {
     PointCloud cloud;
-    Eigen::Isometry3d T_map_sensor;
+    Eigen::Isometry3d T_map_sensor = Eigen::Isometry3d::Identity();
     std::optional<Eigen::Isometry3d> T_map_sensor_traced;  // where it was raytraced, if it was
+    // reach()'s x-y, kept with the pose it was computed at: admission checks every keyframe at
+    // every update, which must not cost a pass over every point.
+    std::optional<Eigen::Isometry3d> T_map_sensor_reached;
+    Eigen::Vector2d reach_min_m = Eigen::Vector2d::Zero();
+    Eigen::Vector2d reach_max_m = Eigen::Vector2d::Zero();
   };
   Bounds3 reach(const Held& keyframe) const;  // x-y area its rays can reach, z from the floor
+  void update_reach_xy(Held& keyframe) const;
   bool inside_grid(const Bounds3& b) const;
+  // Drops (or refuses) the keyframes that would take the grid past max_grid_cells; true when one
+  // that was already raytraced was dropped, so the map must be rebuilt without it.
+  bool admit_keyframes(OccupancyUpdate& update);
   void rebuild(OccupancyUpdate& update, double extra_margin_m);
 
   OccupancyOptions options_;
