@@ -1,9 +1,11 @@
-// 2D laser mapping on the CARMEN logs of ../shared/data/laser2d (intel, freiburg-079): semmap's
+// 2D laser mapping on the CARMEN logs of ../shared/data/laser2d (intel, freiburg-079, aces, orebro,
+// csail, fhw): semmap's
 // mapping (lidar odometry + keyframe pose graph, SE(2)) with and without loop closure, beside
 // scan-to-scan odometry with PCL's IterativeClosestPoint (2D estimation, relative poses chained, no
 // loop closure) on the same scans in the same run. Input: the laser ranges and stamps only; the
 // FLASER poses are the reference for the relative pose error (consecutive scans, and pairs 5 m of
-// path apart) and the absolute trajectory error. Writes the map pictures to DIR/NAME_METHOD.png
+// path apart) and the absolute trajectory error, each pose matched to the reference by scan order (the
+// logs' stamps repeat: csail has two distinct stamps, orebro all 0). Writes the map pictures to DIR/NAME_METHOD.png
 // (--out DIR, default /tmp/laser2d_bench), plus NAME_reference.png drawn with the reference poses.
 //   laser2d_bench [--out DIR] [--only NAME] [--params FILE] [--no-peer]
 #include <chrono>
@@ -47,6 +49,18 @@ struct Row {
 
 std::string params_file;  // --params: mapping options over the 2D defaults (semmap map's format)
 bool run_peer = true;     // --no-peer skips PCL ICP (for tuning runs)
+
+// Stamps replaced by the scan's index (1 s apart), so that the stamp association of the metrics
+// matches poses by scan order: the logs' own stamps repeat.
+Trajectory stamped_by_index(Trajectory poses, const std::vector<std::size_t>& indices) {
+  for (std::size_t i = 0; i < poses.size(); ++i) poses[i].stamp_ns = static_cast<std::int64_t>(indices.at(i)) * 1'000'000'000;
+  return poses;
+}
+std::vector<std::size_t> every_index(std::size_t n) {
+  std::vector<std::size_t> indices(n);
+  for (std::size_t i = 0; i < n; ++i) indices[i] = i;
+  return indices;
+}
 
 Row evaluate(const std::string& method, const Trajectory& estimate, const Trajectory& reference, double seconds) {
   Row r;
@@ -132,7 +146,7 @@ std::vector<semmap::mapping::LoopLine> loop_lines(const semmap::mapping::Mapping
 
 bool run_dataset(const fs::path& log_path, const std::string& name, const fs::path& out) {
   const semmap::CarmenLog log = semmap::read_carmen(log_path.string());
-  const Trajectory reference = semmap::mapping::carmen_laser_poses(log);
+  const Trajectory reference = stamped_by_index(semmap::mapping::carmen_laser_poses(log), every_index(log.front_scans.size()));
   std::vector<PointCloud> scans;
   scans.reserve(log.front_scans.size());
   for (const auto& s : log.front_scans) scans.push_back(semmap::mapping::carmen_scan_cloud(s, kMaxRangeM));
@@ -159,7 +173,7 @@ bool run_dataset(const fs::path& log_path, const std::string& name, const fs::pa
     const semmap::mapping::MappingResult result = semmap::mapping::run_mapping(*source, options);
     const double seconds = seconds_since(start);
     const std::string method = loop_closure ? "semmap (loop closure)" : "semmap (odometry + graph)";
-    rows.push_back(evaluate(method, result.scan_poses, reference, seconds));
+    rows.push_back(evaluate(method, stamped_by_index(result.scan_poses, result.scan_input_indices), reference, seconds));
     const std::string png = name + (loop_closure ? "_semmap.png" : "_semmap_no_loop.png");
     semmap::mapping::write_map_png((out / png).string(), result.map, result.scan_poses, result.keyframe_poses,
                                    loop_lines(result));
@@ -173,7 +187,7 @@ bool run_dataset(const fs::path& log_path, const std::string& name, const fs::pa
     const auto start = Clock::now();
     const Trajectory icp = pcl_icp_odometry(scans);
     const double seconds = seconds_since(start);
-    rows.push_back(evaluate("PCL ICP 2D scan-to-scan", icp, reference, seconds));
+    rows.push_back(evaluate("PCL ICP 2D scan-to-scan", stamped_by_index(icp, every_index(icp.size())), reference, seconds));
     semmap::mapping::write_map_png((out / (name + "_pcl_icp.png")).string(), map_from_poses(scans, icp), icp, {}, {});
   }
 
@@ -201,7 +215,7 @@ int main(int argc, char** argv) {
     } else if (a == "--no-peer") {
       run_peer = false;
     } else {
-      std::printf("usage: laser2d_bench [--out DIR] [--only intel|freiburg-079] [--params FILE] [--no-peer]\n");
+      std::printf("usage: laser2d_bench [--out DIR] [--only intel|freiburg-079|aces|orebro|csail|fhw] [--params FILE] [--no-peer]\n");
       return 2;
     }
   }
@@ -214,7 +228,7 @@ int main(int argc, char** argv) {
   std::printf("laser2d_bench: CARMEN logs from %s (laser ranges and stamps only; FLASER poses = reference)\n",
               data.string().c_str());
   const auto start = Clock::now();
-  for (const std::string name : {"intel", "freiburg-079"}) {
+  for (const std::string name : {"intel", "freiburg-079", "aces", "orebro", "csail", "fhw"}) {
     if (!only.empty() && only != name) continue;
     const fs::path log = data / (name + "-corrected.log.gz");
     if (!fs::exists(log)) {
@@ -223,7 +237,7 @@ int main(int argc, char** argv) {
     }
     run_dataset(log, name, out);
   }
-  std::printf("\nmaps: %s/{intel,freiburg-079}_{semmap,semmap_no_loop,pcl_icp,reference}.png; total %.1f s\n",
+  std::printf("\nmaps: %s/NAME_{semmap,semmap_no_loop,pcl_icp,reference}.png; total %.1f s\n",
               out.string().c_str(), seconds_since(start));
   return 0;
 }

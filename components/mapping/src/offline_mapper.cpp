@@ -72,6 +72,7 @@ void OfflineMapper::add(const ScanInput& input) {
   const auto& keyframe = graph_.nodes().back().keyframe;
   ScanRecord record;
   record.stamp_ns = input.scan.stamp_ns;
+  record.input_index = scans_added_ - 1;
   record.keyframe = graph_.nodes().size() - 1;
   record.T_keyframe_sensor = keyframe.T_odom_sensor.inverse() * step.T_odom_sensor;
   record.T_odom_sensor = step.T_odom_sensor;
@@ -84,6 +85,7 @@ MappingResult OfflineMapper::finish() const {
   for (const ScanRecord& s : scans_) {
     result.scan_poses.push_back({s.stamp_ns, nodes[s.keyframe].T_map_sensor * s.T_keyframe_sensor});
     result.odometry_poses.push_back({s.stamp_ns, s.T_odom_sensor});
+    result.scan_input_indices.push_back(s.input_index);
   }
   for (const auto& node : nodes) {
     result.keyframe_poses.push_back({node.keyframe.stamp_ns, node.T_map_sensor});

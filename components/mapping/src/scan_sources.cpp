@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -32,10 +33,15 @@ constexpr double kMaxStampS = 9.2e9;
 
 class CloudFileSource : public ScanSource {
  public:
+  // stamps_file: where the stamps came from (named in the warning when they repeat), or "".
   CloudFileSource(std::vector<std::string> files, std::vector<std::int64_t> stamps_ns, Trajectory odometry,
-                  std::string description)
+                  std::string description, const std::string& stamps_file)
       : files_(std::move(files)), stamps_ns_(std::move(stamps_ns)), odometry_(std::move(odometry)),
-        description_(std::move(description)) {}
+        description_(std::move(description)) {
+    if (stamps_file.empty()) return;
+    if (auto problem = stamp_problem(stamps_ns_)) warnings_.push_back(stamps_file + ": " + *problem);
+  }
+  std::vector<std::string> warnings() const override { return warnings_; }
   std::size_t size() const override { return files_.size(); }
   ScanInput read(std::size_t index) const override {
     const std::string& path = files_.at(index);
@@ -57,12 +63,28 @@ class CloudFileSource : public ScanSource {
   std::vector<std::int64_t> stamps_ns_;
   Trajectory odometry_;
   std::string description_;
+  std::vector<std::string> warnings_;
 };
 
 class CarmenSource : public ScanSource {
  public:
   CarmenSource(CarmenLog log, double max_range_m, std::string path)
-      : log_(std::move(log)), max_range_m_(max_range_m), path_(std::move(path)) {}
+      : log_(std::move(log)), max_range_m_(max_range_m), path_(std::move(path)) {
+    std::vector<std::int64_t> stamps;
+    stamps.reserve(log_.front_scans.size());
+    for (const auto& scan : log_.front_scans) stamps.push_back(seconds_to_ns(scan.stamp_s));
+    if (auto problem = stamp_problem(stamps)) warnings_.push_back(path_ + ": " + *problem);
+    if (auto saturated = saturated_reading_m(log_, max_range_m_)) {
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "%s: readings of %.3f m and above (the log's largest, repeated: a laser error code) are taken as "
+                    "no return, as those at or beyond %.1f m",
+                    path_.c_str(), *saturated, max_range_m_);
+      warnings_.push_back(line);
+      max_range_m_ = *saturated;
+    }
+  }
+  std::vector<std::string> warnings() const override { return warnings_; }
   std::size_t size() const override { return log_.front_scans.size(); }
   ScanInput read(std::size_t index) const override {
     ScanInput input;
@@ -79,9 +101,56 @@ class CarmenSource : public ScanSource {
   CarmenLog log_;
   double max_range_m_;
   std::string path_;
+  std::vector<std::string> warnings_;
 };
 
 }  // namespace
+
+std::optional<std::string> stamp_problem(const std::vector<std::int64_t>& stamps_ns) {
+  if (stamps_ns.size() < 2) return std::nullopt;
+  std::vector<std::int64_t> sorted = stamps_ns;
+  std::sort(sorted.begin(), sorted.end());
+  const std::size_t distinct = static_cast<std::size_t>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
+  std::size_t backwards = 0;
+  for (std::size_t i = 1; i < stamps_ns.size(); ++i) backwards += stamps_ns[i] < stamps_ns[i - 1];
+  const std::string n = std::to_string(stamps_ns.size());
+  const std::string how = "; scans are taken in file order and motion is predicted per scan, so mapping goes on";
+  if (distinct == 1) {
+    return "all " + n + " scans carry the same stamp" + (sorted.front() == 0 ? " (0)" : "") + how;
+  }
+  if (distinct < stamps_ns.size() || backwards > 0) {
+    std::string text = n + " scans carry " + std::to_string(distinct) + " distinct stamps";
+    if (backwards > 0) text += ", " + std::to_string(backwards) + " going back in time";
+    return text + how;
+  }
+  return std::nullopt;
+}
+
+std::optional<double> saturated_reading_m(const CarmenLog& log, double max_range_m) {
+  double largest = 0.0;
+  std::size_t total = 0;
+  for (const auto& scan : log.front_scans) {
+    for (double r : scan.ranges_m) {
+      if (!(r > 0.0) || r >= max_range_m) continue;
+      largest = std::max(largest, r);
+      ++total;
+    }
+  }
+  if (total == 0) return std::nullopt;
+  const double band_m = largest * (1.0 - 0.002);
+  std::size_t in_band = 0;
+  double lowest = largest;
+  for (const auto& scan : log.front_scans) {
+    for (double r : scan.ranges_m) {
+      if (r >= band_m && r < max_range_m) {
+        ++in_band;
+        lowest = std::min(lowest, r);
+      }
+    }
+  }
+  if (in_band < 10 || static_cast<double>(in_band) < 0.005 * static_cast<double>(total)) return std::nullopt;
+  return lowest;
+}
 
 std::unique_ptr<ScanSource> open_scan_directory(const std::string& directory, const std::string& odometry_tum,
                                                 double rate_hz) {
@@ -102,7 +171,8 @@ std::unique_ptr<ScanSource> open_scan_directory(const std::string& directory, co
   }
   const std::string description = directory + ": " + std::to_string(files.size()) + " scans" +
                                   (odometry.empty() ? "" : ", wheel odometry from " + odometry_tum);
-  return std::make_unique<CloudFileSource>(std::move(files), std::move(stamps), std::move(odometry), description);
+  return std::make_unique<CloudFileSource>(std::move(files), std::move(stamps), std::move(odometry), description,
+                                           odometry_tum);
 }
 
 PointCloud carmen_scan_cloud(const LaserScan2D& scan, double max_range_m) {
@@ -146,7 +216,8 @@ std::unique_ptr<ScanSource> open_kitti(const std::string& directory) {
   if (files.empty()) throw ParseError(scan_dir, 0, "no KITTI .bin scans in the directory");
   std::vector<std::int64_t> stamps(files.size());
   const std::string times_path = directory + "/times.txt";
-  if (fs::exists(times_path, ec)) {
+  const bool have_times = fs::exists(times_path, ec);
+  if (have_times) {
     // Strict: a line is one finite number of seconds, whole, in int64 nanoseconds' range.
     const std::string content = read_bounded_file(times_path);
     std::size_t n = 0, line_no = 0;
@@ -174,7 +245,8 @@ std::unique_ptr<ScanSource> open_kitti(const std::string& directory) {
     for (std::size_t i = 0; i < files.size(); ++i) stamps[i] = seconds_to_ns(static_cast<double>(i) / 10.0);
   }
   const std::string description = scan_dir + ": " + std::to_string(files.size()) + " KITTI scans";
-  return std::make_unique<CloudFileSource>(std::move(files), std::move(stamps), Trajectory{}, description);
+  return std::make_unique<CloudFileSource>(std::move(files), std::move(stamps), Trajectory{}, description,
+                                           have_times ? times_path : std::string());
 }
 
 }  // namespace semmap::mapping

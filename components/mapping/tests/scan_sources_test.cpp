@@ -108,5 +108,35 @@ TEST(ScanSources, ScanDirectoryPairsScansWithOdometryLines) {
   fs::remove_all(dir);
 }
 
+TEST(ScanSources, StampProblemsAreNamedAndCleanStampsAreNot) {
+  EXPECT_FALSE(stamp_problem({}).has_value());
+  EXPECT_FALSE(stamp_problem({1, 2, 3}).has_value());
+  EXPECT_EQ(stamp_problem({0, 0, 0}).value().rfind("all 3 scans carry the same stamp (0)", 0), 0u);
+  EXPECT_EQ(stamp_problem({5, 5}).value().rfind("all 2 scans carry the same stamp;", 0), 0u);
+  EXPECT_EQ(stamp_problem({1, 1, 2, 2}).value().rfind("4 scans carry 2 distinct stamps;", 0), 0u);
+  EXPECT_EQ(stamp_problem({1, 3, 2, 4}).value().rfind("4 scans carry 4 distinct stamps, 1 going back in time;", 0), 0u);
+}
+
+// orebro's SICK reports 32.759-32.767 m for "no return", below the 50 m cut: 2.3 % of its readings
+// sit within 0.2 % of the largest one. A log whose largest reading is a single real echo has none.
+TEST(ScanSources, ASaturatedErrorCodeBelowTheRangeCutIsFoundAndARealFarEchoIsNot) {
+  CarmenLog log;
+  for (int s = 0; s < 10; ++s) {
+    LaserScan2D scan;
+    for (int i = 0; i < 100; ++i) scan.ranges_m.push_back(1.0f + 0.01f * static_cast<float>(i));
+    log.front_scans.push_back(scan);
+  }
+  log.front_scans[3].ranges_m[7] = 30.0f;  // one real far echo
+  EXPECT_FALSE(saturated_reading_m(log, 50.0).has_value());
+  for (int i = 0; i < 6; ++i) {
+    log.front_scans[4].ranges_m[static_cast<std::size_t>(i)] = 32.767f;
+    log.front_scans[5].ranges_m[static_cast<std::size_t>(i)] = 32.763f;
+  }
+  log.front_scans[5].ranges_m[9] = 81.91f;  // beyond the cut: no return already
+  const auto saturated = saturated_reading_m(log, 50.0);
+  ASSERT_TRUE(saturated.has_value());
+  EXPECT_NEAR(*saturated, 32.763, 1e-3);
+}
+
 }  // namespace
 }  // namespace semmap::mapping

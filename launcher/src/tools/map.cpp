@@ -49,6 +49,7 @@ int map(const MapArgs& args) {
   if (args.no_loop_closure) options.graph.loop_closure.enabled = false;
   std::cerr << "semmap map: " << source->description() << (source->planar() ? " (2D: SE(2) registration and graph)" : "")
             << (args.no_loop_closure ? ", loop closure off" : "") << "\n";
+  for (const std::string& warning : source->warnings()) std::cerr << "semmap map: warning: " << warning << "\n";
 
   std::size_t last_percent = 0;
   const mapping::MappingResult result = mapping::run_mapping(*source, options, [&](std::size_t i, std::size_t n) {

@@ -30,6 +30,9 @@ struct MappingResult {
   // T_map_sensor of every scan from the first one with points on: its keyframe's optimised pose
   // times the odometry increment since that keyframe.
   Trajectory scan_poses;
+  // Which input scan (its index in the order given to the mapper) each scan_poses entry is: for
+  // matching poses by order where stamps repeat (real logs: csail's 406 scans carry two stamps).
+  std::vector<std::size_t> scan_input_indices;
   Trajectory odometry_poses;  // T_odom_sensor of every scan, lidar odometry only
   Trajectory keyframe_poses;  // T_map_sensor of every keyframe, optimised
   std::vector<PointCloud> keyframe_clouds;  // every keyframe's cloud, sensor frame (for occupancy)
@@ -54,6 +57,7 @@ class OfflineMapper {
  private:
   struct ScanRecord {
     std::int64_t stamp_ns = 0;
+    std::size_t input_index = 0;               // order given to the mapper
     std::size_t keyframe = 0;                  // the latest keyframe when the scan was registered
     Eigen::Isometry3d T_keyframe_sensor = Eigen::Isometry3d::Identity();
     Eigen::Isometry3d T_odom_sensor = Eigen::Isometry3d::Identity();
