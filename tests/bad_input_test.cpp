@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -291,13 +293,32 @@ std::string slow_recording_config(const std::string& dir) {
          "      - {type: recorder, params: {out_dir: " + dir + "/out, topics: [{topic: semmap/scans}]}}\n";
 }
 
+// The Fast DDS shared-memory segments a running process has mapped: /dev/shm/fastrtps_<random>,
+// one per participant (16 MiB each), named by nothing but this process's participants, so other
+// tests running at the same time cannot make them appear or vanish. The port files
+// (fastrtps_port<N>, one per domain and port) are left out: Fast DDS keeps them by design and
+// checks them for dead users when a port is opened again.
+std::vector<std::string> shm_segments_mapped_by(pid_t pid) {
+  std::ifstream maps("/proc/" + std::to_string(pid) + "/maps");
+  std::set<std::string> segments;
+  for (std::string line; std::getline(maps, line);) {
+    const std::size_t at = line.find("/dev/shm/fastrtps_");
+    if (at == std::string::npos || line.compare(at, 22, "/dev/shm/fastrtps_port") == 0) continue;
+    segments.insert(line.substr(at));
+  }
+  return {segments.begin(), segments.end()};
+}
+
 // SIGHUP (a closed terminal or ssh session) ends the run like SIGTERM: summary printed, outputs
-// flushed, rc 0 (it used to die at once with 129).
+// flushed, shared memory released, rc 0 (it used to die at once with 129 and leave its 16 MiB
+// segments behind).
 TEST(BadInput, SighupEndsTheRunCleanly) {
   const std::string dir = make_temp_dir("sighup");
   write_file(dir + "/c.yaml", slow_recording_config(dir));
   LaunchedProcess launcher({launcher_path(), dir + "/c.yaml"}, unique_domain_id(), dir + "/out.log");
   ASSERT_TRUE(eventually([&] { return csv_rows(dir + "/out/r1/scans/index.csv").size() >= 2; }, 20s)) << launcher.log();
+  const std::vector<std::string> segments = shm_segments_mapped_by(launcher.pid());
+  ASSERT_FALSE(segments.empty()) << "the launcher maps no Fast DDS segment: is the shared-memory transport off?";
   launcher.signal(SIGHUP);
   EXPECT_EQ(launcher.wait(20s), 0) << launcher.log();
   const std::string log = launcher.log();
@@ -305,6 +326,10 @@ TEST(BadInput, SighupEndsTheRunCleanly) {
   EXPECT_NE(log.find("summary: r1/recorder"), std::string::npos) << log;
   EXPECT_NE(log.find("INFO  launcher: finished"), std::string::npos) << log;
   EXPECT_GE(csv_rows(dir + "/out/r1/scans/index.csv").size(), 2u);
+  for (const std::string& segment : segments) {
+    EXPECT_FALSE(fs::exists(segment)) << segment << " left behind";
+    EXPECT_FALSE(fs::exists(segment + "_el")) << segment << "_el (its lock) left behind";
+  }
   fs::remove_all(dir);
 }
 
