@@ -101,10 +101,16 @@ PoseMatch match_poses(const Trajectory& estimate, const Trajectory& reference, P
     const auto estimate_problem = stamp_problem(estimate);
     const auto reference_problem = stamp_problem(reference);
     std::string problem;
-    if (estimate_problem) problem = "the estimate's stamps cannot be trusted (" + *estimate_problem + ")";
-    if (reference_problem) {
-      problem += (problem.empty() ? "" : " and ") + std::string("the reference's stamps cannot be trusted (") +
-                 *reference_problem + ")";
+    if (estimate_problem && reference_problem) {
+      problem = "the stamps of both cannot be trusted (" +
+                (*estimate_problem == *reference_problem
+                     ? *estimate_problem + " in each"
+                     : "estimate: " + *estimate_problem + "; reference: " + *reference_problem) +
+                ")";
+    } else if (estimate_problem) {
+      problem = "the estimate's stamps cannot be trusted (" + *estimate_problem + ")";
+    } else if (reference_problem) {
+      problem = "the reference's stamps cannot be trusted (" + *reference_problem + ")";
     }
     if (!problem.empty() && estimate.size() == reference.size()) {
       matching = PoseMatching::kOrder;

@@ -262,13 +262,17 @@ TEST(TrajectoryEvaluation, RepeatedOrZeroStampsChooseMatchingByOrder) {
   EXPECT_EQ(by_stamp.pairs[0].second, 0u);
 
   // Repeated stamps in both, different counts: pose i is not pose i, so by stamp, and said so.
+  Trajectory same = estimate;
+  for (auto& p : same) p.stamp_ns = 0;
+  EXPECT_EQ(match_poses(same, reference, PoseMatching::kAuto, 1'000'000).reason,
+            "by order (pose i with pose i, 8 pairs): the stamps of both cannot be trusted (all 8 stamps are 0 in each) "
+            "and both have 8 poses");
   Trajectory shorter(estimate.begin(), estimate.end() - 1);
   for (auto& p : shorter) p.stamp_ns = 0;
   const PoseMatch differ = match_poses(shorter, reference, PoseMatching::kAuto, 1'000'000);
   EXPECT_EQ(differ.used, PoseMatching::kStamp);
-  EXPECT_NE(differ.reason.find("the estimate's stamps cannot be trusted (all 7 stamps are 0) and the reference's "
-                               "stamps cannot be trusted (all 8 stamps are 0) but the counts differ (7 estimate and "
-                               "8 reference poses)"),
+  EXPECT_NE(differ.reason.find("the stamps of both cannot be trusted (estimate: all 7 stamps are 0; reference: all 8 "
+                               "stamps are 0) but the counts differ (7 estimate and 8 reference poses)"),
             std::string::npos)
       << differ.reason;
 }
