@@ -279,7 +279,7 @@ void write_gzip_members(const std::string& path, const std::string& text, int me
 TEST_F(HostileFiles, CarmenGzipBombOfDenseFlaserLinesIsBoundedByWhatItParsesTo) {
   // The red-team's bomb, scaled down: 32-byte FLASER lines parse to ~170 bytes each (the 1 GiB
   // version took 9.7 GB before). 30 MiB of text stays under the 32 MiB limit, so bounding the text
-  // alone let the log grow to ~250 MB; now the parsed messages are charged against the limit.
+  // alone let the log grow to ~150 MB; now the parsed messages are charged against the limit.
   constexpr std::size_t kTextBytes = 30u << 20;
   const std::string line = "FLASER 2 0 0 0 0 0 0 0 0 0 h 0\n";
   const std::string block = repeated(line, (1u << 20) / line.size() * line.size());
@@ -288,6 +288,7 @@ TEST_F(HostileFiles, CarmenGzipBombOfDenseFlaserLinesIsBoundedByWhatItParsesTo) 
   ASSERT_LT(fs::file_size(path), 1u << 20);
   ResourceLimits limits;
   limits.max_decompressed_bytes = 32u << 20;
+  const ChildOutcome baseline = run_in_child([] {});  // the test's own pages, in a child
   const ChildOutcome outcome = run_in_child([&] { read_carmen(path, limits); });
   ASSERT_TRUE(outcome.threw()) << "exit " << outcome.exit_code << " (killed: " << !outcome.exited << ")";
   EXPECT_EQ(outcome.message.rfind(path + ":", 0), 0u) << outcome.message;
@@ -296,11 +297,12 @@ TEST_F(HostileFiles, CarmenGzipBombOfDenseFlaserLinesIsBoundedByWhatItParsesTo) 
             std::string::npos)
       << outcome.message;
   EXPECT_LT(outcome.wall_s, 5.0);
-  // The child starts with the test's own few MB; the log may hold 32 MiB (plus allocator slack and,
-  // under ASan, its redzones and quarantine).
-  EXPECT_LT(outcome.peak_rss_mb(), 120.0) << outcome.message;
-  std::printf("[ measured ] %s: refused in %.3f s, peak RSS %.0f MB\n", fs::path(path).filename().c_str(), outcome.wall_s,
-              outcome.peak_rss_mb());
+  // The log may hold 32 MiB, plus allocator slack and, under ASan, its redzones and quarantine
+  // (measured: 27 MB over the baseline, 72 MB under ASan; the old code grew ~150 MB).
+  const double grown_mb = outcome.peak_rss_mb() - baseline.peak_rss_mb();
+  EXPECT_LT(grown_mb, 100.0) << outcome.message;
+  std::printf("[ measured ] %s: refused in %.3f s, peak RSS %.0f MB (%.0f MB over the test's own)\n",
+              fs::path(path).filename().c_str(), outcome.wall_s, outcome.peak_rss_mb(), grown_mb);
 }
 
 TEST_F(HostileFiles, CarmenLineWithoutEndIsRefusedOnceTooLong) {
