@@ -1,8 +1,10 @@
 #include "semmap/pose_graph/pose_graph_optimizer.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -10,6 +12,7 @@
 
 #include <ceres/ceres.h>
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 
 #include "semmap/pose_graph/initialization.hpp"
 #include "semmap/pose_graph/se_sync_cost.hpp"
@@ -126,6 +129,56 @@ struct SeSyncSe3Error {
   double sk_, st_;
 };
 
+// Closed-form SE-Sync residual of one 3D edge on the [t, R] pose blocks (se_sync_cost.hpp).
+class SeSyncSe3Analytic final : public ceres::SizedCostFunction<kSe3BlockSize, kSe3BlockSize, kSe3BlockSize> {
+ public:
+  SeSyncSe3Analytic(const Eigen::Isometry3d& T_i_j, SeSyncWeights w) : T_i_j_(T_i_j), w_(w) {}
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    se_sync_se3_residual(parameters[0], parameters[1], T_i_j_, w_, residuals,
+                         jacobians != nullptr ? jacobians[0] : nullptr, jacobians != nullptr ? jacobians[1] : nullptr);
+    return true;
+  }
+
+ private:
+  Eigen::Isometry3d T_i_j_;
+  SeSyncWeights w_;
+};
+
+// R^3 x SO(3) on the [t, R] block, right perturbation R Exp(w): R stays a rotation to rounding, with no
+// normalisation step and no quaternion sign to care about.
+class Se3BlockManifold final : public ceres::Manifold {
+ public:
+  int AmbientSize() const override { return kSe3BlockSize; }
+  int TangentSize() const override { return kSe3TangentSize; }
+  bool Plus(const double* x, const double* delta, double* x_plus_delta) const override {
+    se3_block_plus(x, delta, x_plus_delta);
+    return true;
+  }
+  bool PlusJacobian(const double* x, double* jacobian) const override {
+    se3_block_plus_jacobian(x, jacobian);
+    return true;
+  }
+  bool Minus(const double* y, const double* x, double* y_minus_x) const override {
+    for (int k = 0; k < 3; ++k) y_minus_x[k] = y[k] - x[k];
+    const Eigen::Matrix3d Rx = Eigen::Map<const Eigen::Matrix3d>(x + 3);
+    const Eigen::Matrix3d Ry = Eigen::Map<const Eigen::Matrix3d>(y + 3);
+    const Eigen::AngleAxisd aa(Eigen::Matrix3d(Rx.transpose() * Ry));
+    Eigen::Map<Eigen::Vector3d> w(y_minus_x + 3);
+    w = aa.angle() * aa.axis();
+    return true;
+  }
+  // At y = x: the left inverse of PlusJacobian. Its rotation columns vec(R [e_k]x) are orthogonal with
+  // squared norm 2, so the inverse is their transpose / 2.
+  bool MinusJacobian(const double* x, double* jacobian) const override {
+    Eigen::Matrix<double, kSe3BlockSize, kSe3TangentSize, Eigen::RowMajor> plus;
+    se3_block_plus_jacobian(x, plus.data());
+    Eigen::Map<Eigen::Matrix<double, kSe3TangentSize, kSe3BlockSize, Eigen::RowMajor>> J(jacobian);
+    J = plus.transpose();
+    J.bottomRows<3>() *= 0.5;
+    return true;
+  }
+};
+
 struct State {
   std::vector<std::array<double, 3>> p2;  // 2D: x, y, theta
   std::vector<std::array<double, 3>> t3;  // 3D translation
@@ -162,6 +215,19 @@ void from_state(const State& s, PoseGraph& g) {
     g.vertices[k].T_world_vertex = T;
     g.vertices[k].has_estimate = true;
   }
+}
+
+ceres::Solver::Options solver_options(const OptimizerOptions& options, bool se_sync) {
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = se_sync ? options.se_sync_function_tolerance : options.function_tolerance;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  return so;
 }
 
 ceres::Solver::Summary solve_stage(const PoseGraph& g, State& s, const OptimizerOptions& options, bool se_sync) {
@@ -214,18 +280,129 @@ ceres::Solver::Summary solve_stage(const PoseGraph& g, State& s, const Optimizer
       problem.SetParameterBlockConstant(s.q3[ua].data());
     }
   }
-  ceres::Solver::Options so;
-  so.minimizer_type = ceres::TRUST_REGION;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = options.function_tolerance;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
   ceres::Solver::Summary summary;
-  if (problem.NumResidualBlocks() > 0) ceres::Solve(so, &problem, &summary);
+  if (problem.NumResidualBlocks() > 0) ceres::Solve(solver_options(options, se_sync), &problem, &summary);
   return summary;
+}
+
+// Near the optimum the Gauss-Newton model leaves out the curvature of SO(3) and can be much steeper
+// than f along the step: on sphere2500 a step gains ~1.85x the decrease the model predicts, i.e. it is
+// ~1/7 of the minimiser along its line, and LM crawls (17 steps). With rho = actual / predicted
+// decrease, the quadratic through f(0), f'(0) (the model's) and f(1) has its minimum at
+// alpha = 1 / (2 - rho). Plain LM runs until a step shows rho > kStretchRho; from then on one LM step
+// per Ceres call, each stretched to that alpha (at most 10) and kept where f is lower. Each call
+// repeats Ceres' set-up (~20 ms of CPU on parking-garage), so graphs whose model stays good
+// (parking-garage, rho ~ 1) keep the plain loop. sphere2500: 10 steps instead of 17, 35 % less CPU.
+constexpr double kStretchRho = 1.3;
+
+class StopWhenModelTooSteep final : public ceres::IterationCallback {
+ public:
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+    if (it.iteration > 0 && it.step_is_successful && it.relative_decrease > kStretchRho) {
+      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+};
+
+struct ExtrapolatedSummary {
+  int steps = 0;
+  bool converged = false;
+  std::string message;
+};
+
+ExtrapolatedSummary solve_with_extrapolation(ceres::Problem& problem, std::vector<Se3Block>& blocks,
+                                             const OptimizerOptions& options) {
+  ExtrapolatedSummary out;
+  if (problem.NumResidualBlocks() == 0) return out;
+  ceres::Solver::Options so = solver_options(options, true);
+  StopWhenModelTooSteep stop;
+  so.callbacks.push_back(&stop);
+  {
+    ceres::Solver::Summary plain;
+    ceres::Solve(so, &problem, &plain);
+    out.steps = std::max(0, static_cast<int>(plain.iterations.size()) - 1);
+    out.message = plain.message;
+    out.converged = plain.termination_type == ceres::CONVERGENCE;
+    if (plain.termination_type != ceres::USER_SUCCESS || out.steps >= options.max_iterations) return out;
+    so.initial_trust_region_radius = plain.iterations.back().trust_region_radius;
+  }
+  so.callbacks.clear();
+  so.max_num_iterations = 1;
+  const Se3BlockManifold manifold;
+  std::vector<Se3Block> before, gauss_newton;
+  char buf[160];
+  while (out.steps < options.max_iterations) {
+    before = blocks;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    ++out.steps;
+    if (summary.termination_type == ceres::CONVERGENCE || summary.iterations.size() < 2) {
+      out.converged = summary.termination_type == ceres::CONVERGENCE;
+      out.message = summary.message;
+      return out;
+    }
+    if (summary.termination_type == ceres::FAILURE || summary.termination_type == ceres::USER_FAILURE) {
+      out.message = summary.message;
+      return out;
+    }
+    const ceres::IterationSummary& it = summary.iterations.back();
+    so.initial_trust_region_radius = it.trust_region_radius;  // carry LM's damping over
+    if (!it.step_is_successful) continue;                      // Ceres shrank the region; retry
+    double cost = summary.final_cost;
+    const double alpha = std::min(1.0 / std::max(2.0 - it.relative_decrease, 0.1), 10.0);
+    if (alpha > 1.05) {
+      gauss_newton = blocks;
+      for (std::size_t k = 0; k < blocks.size(); ++k) {
+        double delta[kSe3TangentSize];
+        manifold.Minus(gauss_newton[k].data(), before[k].data(), delta);
+        for (double& d : delta) d *= alpha;
+        manifold.Plus(before[k].data(), delta, blocks[k].data());
+      }
+      double stretched = 0.0;
+      problem.Evaluate(ceres::Problem::EvaluateOptions(), &stretched, nullptr, nullptr, nullptr);
+      if (std::isfinite(stretched) && stretched < cost) {
+        cost = stretched;
+      } else {
+        blocks = gauss_newton;
+      }
+    }
+    if (summary.initial_cost - cost < options.se_sync_function_tolerance * summary.initial_cost) {
+      std::snprintf(buf, sizeof buf, "Function tolerance reached after %d steps: |cost_change|/cost %.3e <= %.3e",
+                    out.steps, (summary.initial_cost - cost) / summary.initial_cost, options.se_sync_function_tolerance);
+      out.converged = true;
+      out.message = buf;
+      return out;
+    }
+  }
+  std::snprintf(buf, sizeof buf, "Maximum number of steps reached (%d)", out.steps);
+  out.message = buf;
+  return out;
+}
+
+// Stage 2 on SE(3) with closed-form Jacobians: one [t, R] block per pose (index as in g.vertices).
+ExtrapolatedSummary solve_se_sync_se3_analytic(const PoseGraph& g, std::vector<Se3Block>& blocks,
+                                                  const OptimizerOptions& options) {
+  std::unordered_map<int, int> index;
+  for (std::size_t k = 0; k < g.vertices.size(); ++k) index[g.vertices[k].id] = static_cast<int>(k);
+  ceres::Problem::Options po;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // one manifold shared by every block
+  ceres::Problem problem(po);
+  Se3BlockManifold manifold;
+  for (const PoseGraph::Edge& e : g.edges) {
+    const auto i = static_cast<std::size_t>(index.at(e.from));
+    const auto j = static_cast<std::size_t>(index.at(e.to));
+    problem.AddResidualBlock(new SeSyncSe3Analytic(e.T_from_to, se_sync_weights(g.kind, e.information)), nullptr,
+                             blocks[i].data(), blocks[j].data());
+  }
+  for (Se3Block& b : blocks) {
+    if (problem.HasParameterBlock(b.data())) problem.SetManifold(b.data(), &manifold);
+  }
+  for (int a : anchor_indices(g)) {
+    double* b = blocks[static_cast<std::size_t>(a)].data();
+    if (problem.HasParameterBlock(b)) problem.SetParameterBlockConstant(b);
+  }
+  return solve_with_extrapolation(problem, blocks, options);
 }
 
 double elapsed_ms(std::chrono::steady_clock::time_point since) {
@@ -252,24 +429,41 @@ OptimizationResult optimize(const PoseGraph& graph, const OptimizerOptions& opti
   const auto t1 = std::chrono::steady_clock::now();
   State state = to_state(result.graph);
   result.stage1_se_sync = result.initial_se_sync;
-  if (options.chi2_stage) {
+  if (options.runs_chi2_stage()) {
     const ceres::Solver::Summary s1 = solve_stage(result.graph, state, options, false);
+    result.chi2_stage_ran = true;
     result.initial_cost = s1.initial_cost;
     result.final_cost = s1.final_cost;
     result.iterations = static_cast<int>(s1.iterations.size());
     result.converged = s1.termination_type == ceres::CONVERGENCE;
     result.message = "chi2 stage: " + s1.message;
-    PoseGraph stage1 = result.graph;
-    from_state(state, stage1);
-    result.stage1_se_sync = se_sync_objective(stage1);
+    from_state(state, result.graph);
+    result.stage1_se_sync = se_sync_objective(result.graph);
   }
+  result.chi2_time_ms = elapsed_ms(t1);
   if (options.refine_se_sync) {
-    const ceres::Solver::Summary s2 = solve_stage(result.graph, state, options, true);
-    result.iterations += static_cast<int>(s2.iterations.size());
-    result.converged = s2.termination_type == ceres::CONVERGENCE;
-    result.message += std::string(result.message.empty() ? "" : "; ") + "SE-Sync stage: " + s2.message;
+    std::string message;
+    if (result.graph.kind == PoseGraph::Kind::kSE3 && options.analytic_jacobians) {
+      std::vector<Se3Block> blocks;
+      blocks.reserve(result.graph.vertices.size());
+      for (const PoseGraph::Vertex& v : result.graph.vertices) blocks.push_back(se3_block(v.T_world_vertex));
+      const ExtrapolatedSummary s2 = solve_se_sync_se3_analytic(result.graph, blocks, options);
+      for (std::size_t k = 0; k < blocks.size(); ++k) {
+        result.graph.vertices[k].T_world_vertex = se3_from_block(blocks[k].data());
+        result.graph.vertices[k].has_estimate = true;
+      }
+      result.iterations += s2.steps;
+      result.converged = s2.converged;
+      message = s2.message;
+    } else {
+      const ceres::Solver::Summary s2 = solve_stage(result.graph, state, options, true);
+      from_state(state, result.graph);
+      result.iterations += static_cast<int>(s2.iterations.size());
+      result.converged = s2.termination_type == ceres::CONVERGENCE;
+      message = s2.message;
+    }
+    result.message += std::string(result.message.empty() ? "" : "; ") + "SE-Sync stage: " + message;
   }
-  from_state(state, result.graph);
   result.time_ms = elapsed_ms(t1);
   result.final_se_sync = se_sync_objective(result.graph);
   return result;

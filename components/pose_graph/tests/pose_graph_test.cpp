@@ -1,8 +1,10 @@
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -223,6 +225,189 @@ TEST(Initialization, ChordalIsExactWithoutNoise) {
     }
     EXPECT_LT(se_sync_objective(out), 1e-15);
   }
+}
+
+// ---- The 3D SE-Sync stage's closed-form Jacobians (se_sync_cost.hpp), against central differences.
+
+Eigen::Isometry3d pose3(double x, double y, double z, const Eigen::Vector3d& rotation_vector) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(rotation_vector.norm(), rotation_vector.normalized()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(x, y, z);
+  return T;
+}
+
+using Residual12 = Eigen::Matrix<double, 12, 1>;
+using Jacobian12 = Eigen::Matrix<double, 12, 12, Eigen::RowMajor>;
+using Tangent12x6 = Eigen::Matrix<double, 12, 6, Eigen::RowMajor>;
+
+TEST(SeSyncSe3Jacobians, MatchCentralDifferences) {
+  const Eigen::Isometry3d Ti = pose3(1.0, -2.0, 0.5, Eigen::Vector3d(0.3, -0.7, 1.1));
+  const Eigen::Isometry3d Tj = pose3(2.5, -1.0, 0.2, Eigen::Vector3d(-0.4, 0.2, 2.0));
+  const Eigen::Isometry3d Tij = pose3(1.2, 0.9, -0.4, Eigen::Vector3d(-0.6, 0.9, 0.8));
+  const SeSyncWeights w{7.0, 3.0};
+  const Se3Block bi = se3_block(Ti), bj = se3_block(Tj);
+  Residual12 r;
+  Jacobian12 Ji, Jj;
+  se_sync_se3_residual(bi.data(), bj.data(), Tij, w, r.data(), Ji.data(), Jj.data());
+  // |r|^2 is the edge's term of f.
+  const Eigen::Matrix3d dR = Tj.linear() - Ti.linear() * Tij.linear();
+  const Eigen::Vector3d dt = Tj.translation() - Ti.translation() - Ti.linear() * Tij.translation();
+  EXPECT_NEAR(r.squaredNorm(), w.kappa * dR.squaredNorm() + w.tau * dt.squaredNorm(), 1e-12);
+
+  auto residual_at = [&](const Se3Block& a, const Se3Block& b) {
+    Residual12 out;
+    se_sync_se3_residual(a.data(), b.data(), Tij, w, out.data(), nullptr, nullptr);
+    return out;
+  };
+  // Ambient: the residual is linear in the block, so central differences are exact to rounding.
+  const double h = 1e-6;
+  for (int k = 0; k < kSe3BlockSize; ++k) {
+    Se3Block plus = bi, minus = bi;
+    plus(k) += h;
+    minus(k) -= h;
+    const Residual12 numeric_i = (residual_at(plus, bj) - residual_at(minus, bj)) / (2 * h);
+    EXPECT_LT((Ji.col(k) - numeric_i).norm(), 1e-8) << "d r / d block_i(" << k << ")";
+    plus = bj;
+    minus = bj;
+    plus(k) += h;
+    minus(k) -= h;
+    const Residual12 numeric_j = (residual_at(bi, plus) - residual_at(bi, minus)) / (2 * h);
+    EXPECT_LT((Jj.col(k) - numeric_j).norm(), 1e-8) << "d r / d block_j(" << k << ")";
+  }
+  // Tangent (what the solver uses): J * PlusJacobian against differences through Plus, R Exp(w).
+  Tangent12x6 Pi, Pj;
+  se3_block_plus_jacobian(bi.data(), Pi.data());
+  se3_block_plus_jacobian(bj.data(), Pj.data());
+  const Tangent12x6 Ti_analytic = Ji * Pi, Tj_analytic = Jj * Pj;
+  for (int k = 0; k < kSe3TangentSize; ++k) {
+    Eigen::Matrix<double, 6, 1> delta = Eigen::Matrix<double, 6, 1>::Zero();
+    Se3Block plus, minus;
+    delta(k) = h;
+    se3_block_plus(bi.data(), delta.data(), plus.data());
+    delta(k) = -h;
+    se3_block_plus(bi.data(), delta.data(), minus.data());
+    const Residual12 numeric_i = (residual_at(plus, bj) - residual_at(minus, bj)) / (2 * h);
+    EXPECT_LT((Ti_analytic.col(k) - numeric_i).norm(), 1e-7) << "d r / d tangent_i(" << k << ")";
+    delta(k) = h;
+    se3_block_plus(bj.data(), delta.data(), plus.data());
+    delta(k) = -h;
+    se3_block_plus(bj.data(), delta.data(), minus.data());
+    const Residual12 numeric_j = (residual_at(bi, plus) - residual_at(bi, minus)) / (2 * h);
+    EXPECT_LT((Tj_analytic.col(k) - numeric_j).norm(), 1e-7) << "d r / d tangent_j(" << k << ")";
+  }
+}
+
+TEST(SeSyncSe3Jacobians, PlusStaysOnSe3) {
+  const Eigen::Isometry3d T = pose3(1.0, 2.0, 3.0, Eigen::Vector3d(0.5, -1.5, 0.25));
+  const Se3Block b = se3_block(T);
+  EXPECT_TRUE(se3_from_block(b.data()).isApprox(T, 1e-12));
+  const Eigen::Matrix<double, 6, 1> delta = (Eigen::Matrix<double, 6, 1>() << 0.1, -0.2, 0.3, 0.4, -0.5, 0.6).finished();
+  Se3Block moved;
+  se3_block_plus(b.data(), delta.data(), moved.data());
+  const Eigen::Matrix3d R = Eigen::Map<const Eigen::Matrix3d>(moved.data() + 3);
+  EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 1e-14);
+  const Eigen::Matrix3d expected = T.linear() * pose3(0, 0, 0, delta.tail<3>()).linear();
+  EXPECT_LT((R - expected).norm(), 1e-14);
+  EXPECT_LT((moved.head<3>() - (T.translation() + delta.head<3>())).norm(), 1e-14);
+  // A rotation far below 1e-6 rad (the series branch of Exp) moves R by that much, to first order.
+  const Eigen::Matrix<double, 6, 1> tiny = (Eigen::Matrix<double, 6, 1>() << 0, 0, 0, 1e-9, 0, 0).finished();
+  se3_block_plus(b.data(), tiny.data(), moved.data());
+  Tangent12x6 P;
+  se3_block_plus_jacobian(b.data(), P.data());
+  EXPECT_LT((moved - b - P * tiny).norm(), 1e-15);  // rounding of O(1) entries; the step is 1e-9
+}
+
+// A tinyGrid3D-like graph: a 3 x 3 grid of poses on a tilted, twisted sheet, edges along the grid lines
+// and both diagonals of one cell, noisy measurements.
+PoseGraph small_grid_3d() {
+  std::mt19937 rng(19u);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  PoseGraph g;
+  g.kind = PoseGraph::Kind::kSE3;
+  std::vector<Eigen::Isometry3d> truth;
+  for (int y = 0; y < 3; ++y) {
+    for (int x = 0; x < 3; ++x) {
+      truth.push_back(pose3(x, y, 0.2 * x * y, Eigen::Vector3d(0.1 * y, -0.2 * x, 0.3 * (x + y) + 0.01)));
+      PoseGraph::Vertex v;
+      v.id = 3 * y + x;
+      v.T_world_vertex = truth.back();
+      g.vertices.push_back(v);
+    }
+  }
+  Eigen::Matrix<double, 6, 1> diag;
+  diag << 100, 100, 100, 400, 400, 400;
+  auto add = [&](int i, int j) {
+    const Eigen::Vector3d w(0.05 * noise(rng), 0.05 * noise(rng), 0.05 * noise(rng));
+    const Eigen::Isometry3d d = pose3(0.1 * noise(rng), 0.1 * noise(rng), 0.1 * noise(rng), w);
+    const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
+    g.edges.push_back(edge(i, j, truth[ui].inverse() * truth[uj] * d, diag.asDiagonal().toDenseMatrix()));
+  };
+  for (int y = 0; y < 3; ++y) {
+    for (int x = 0; x < 3; ++x) {
+      if (x + 1 < 3) add(3 * y + x, 3 * y + x + 1);
+      if (y + 1 < 3) add(3 * y + x, 3 * y + x + 3);
+    }
+  }
+  add(0, 4);
+  add(1, 3);
+  // A start away from the truth, so that the stages have work to do.
+  for (std::size_t k = 1; k < g.vertices.size(); ++k) {
+    g.vertices[k].T_world_vertex = g.vertices[k].T_world_vertex * pose3(0.2, -0.1, 0.1, Eigen::Vector3d(0.1, 0.1, -0.2));
+  }
+  return g;
+}
+
+TEST(Optimizer, AnalyticSe3StageReachesTheAutodiffOptimum) {
+  const PoseGraph g = small_grid_3d();
+  for (auto init : {OptimizerOptions::Init::kAsGiven, OptimizerOptions::Init::kChordal}) {
+    OptimizerOptions autodiff;
+    autodiff.init = init;
+    autodiff.chi2_stage = OptimizerOptions::Chi2Stage::kOff;
+    autodiff.se_sync_function_tolerance = 1e-12;
+    autodiff.analytic_jacobians = false;
+    OptimizerOptions analytic = autodiff;
+    analytic.analytic_jacobians = true;
+    const OptimizationResult a = optimize(g, autodiff);
+    const OptimizationResult b = optimize(g, analytic);
+    EXPECT_TRUE(b.converged) << b.message;
+    EXPECT_LT(b.final_se_sync, (init == OptimizerOptions::Init::kAsGiven ? 0.5 : 1.0) * b.initial_se_sync);
+    EXPECT_NEAR(b.final_se_sync, a.final_se_sync, 1e-9 * a.final_se_sync);
+    for (std::size_t k = 0; k < g.vertices.size(); ++k) {
+      EXPECT_TRUE(b.graph.vertices[k].T_world_vertex.isApprox(a.graph.vertices[k].T_world_vertex, 1e-5)) << k;
+      const Eigen::Matrix3d R = b.graph.vertices[k].T_world_vertex.linear();
+      EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+    }
+    // The defaults (1e-6 tolerance, chi2 stage skipped from a chordal start) and the path up to
+    // 2026-12-14 (chi2 stage, then 1e-12) agree on f to well within the 1e-3 the benchmarks are held to.
+    OptimizerOptions defaults;
+    defaults.init = init;
+    OptimizerOptions before = autodiff;
+    before.chi2_stage = OptimizerOptions::Chi2Stage::kOn;
+    const OptimizationResult d = optimize(g, defaults);
+    const OptimizationResult o = optimize(g, before);
+    EXPECT_NEAR(d.final_se_sync, o.final_se_sync, 1e-5 * o.final_se_sync);
+    EXPECT_EQ(d.chi2_stage_ran, init != OptimizerOptions::Init::kChordal);
+    EXPECT_TRUE(o.chi2_stage_ran);
+  }
+}
+
+TEST(Optimizer, Chi2StageAutoRunsUnlessSeSyncFollowsAChordalStart) {
+  OptimizerOptions o;
+  EXPECT_FALSE(o.runs_chi2_stage());  // defaults: chordal, then SE-Sync
+  o.refine_se_sync = false;           // the keyframe graph's chi2 with Huber
+  EXPECT_TRUE(o.runs_chi2_stage());
+  o.refine_se_sync = true;
+  o.init = OptimizerOptions::Init::kAsGiven;
+  EXPECT_TRUE(o.runs_chi2_stage());
+  o.chi2_stage = OptimizerOptions::Chi2Stage::kOff;
+  EXPECT_FALSE(o.runs_chi2_stage());
+  o.refine_se_sync = false;
+  ASSERT_TRUE(o.Validate().has_value());
+  EXPECT_EQ(o.Validate()->field, "chi2_stage");
+  o = OptimizerOptions{};
+  o.se_sync_function_tolerance = 0.0;
+  ASSERT_TRUE(o.Validate().has_value());
+  EXPECT_EQ(o.Validate()->field, "se_sync_function_tolerance");
 }
 
 TEST(Optimizer, RejectsEdgeToMissingVertex) {
