@@ -103,3 +103,39 @@ add_executable(fleet_align_bench fleet_align_bench.cpp)
 target_link_libraries(fleet_align_bench PRIVATE semmap::fleet_align semmap::mapping semmap::sim)
 target_compile_definitions(fleet_align_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 semmap_target_defaults(fleet_align_bench)
+
+# Lidar odometry on one core on every shipped and evaluation world, beside KISS-ICP (optional peer).
+# The peer is built from a KISS-ICP source tree and Sophus headers given at configure time
+# (bench/peers/kiss_icp.sh says how to get and build it): without them the bench runs semmap
+# only and says how to enable the peer. CI and new users do not need it.
+set(SEMMAP_KISS_ICP_SOURCE "" CACHE PATH "KISS-ICP source tree (contains cpp/kiss_icp) for odometry_bench's peer")
+set(SEMMAP_SOPHUS_INCLUDE_DIR "" CACHE PATH "Sophus header root (contains sophus/se3.hpp) for the KISS-ICP peer")
+add_executable(odometry_bench odometry_bench.cpp)
+target_link_libraries(odometry_bench PRIVATE semmap::mapping semmap::sim)
+target_compile_definitions(odometry_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+semmap_target_defaults(odometry_bench)
+if(SEMMAP_KISS_ICP_SOURCE)
+  set(_kiss_dir "${SEMMAP_KISS_ICP_SOURCE}/cpp/kiss_icp")
+  find_package(TBB QUIET)
+  find_package(tsl-robin-map QUIET)
+  if(NOT EXISTS "${_kiss_dir}/pipeline/KissICP.cpp")
+    message(FATAL_ERROR "SEMMAP_KISS_ICP_SOURCE=${SEMMAP_KISS_ICP_SOURCE} has no cpp/kiss_icp/pipeline/KissICP.cpp")
+  elseif(NOT EXISTS "${SEMMAP_SOPHUS_INCLUDE_DIR}/sophus/se3.hpp")
+    message(FATAL_ERROR "the KISS-ICP peer needs SEMMAP_SOPHUS_INCLUDE_DIR (a Sophus tree with sophus/se3.hpp)")
+  elseif(NOT TARGET TBB::tbb OR NOT TARGET tsl::robin_map)
+    message(FATAL_ERROR "the KISS-ICP peer needs libtbb-dev and robin-map-dev (apt-get install libtbb-dev robin-map-dev)")
+  endif()
+  # The peer's own sources, compiled as it ships them (C++17, no semmap warnings on them).
+  add_library(kiss_icp_peer STATIC
+    ${_kiss_dir}/core/Preprocessing.cpp ${_kiss_dir}/core/Registration.cpp ${_kiss_dir}/core/Threshold.cpp
+    ${_kiss_dir}/core/VoxelHashMap.cpp ${_kiss_dir}/core/VoxelUtils.cpp ${_kiss_dir}/pipeline/KissICP.cpp)
+  target_include_directories(kiss_icp_peer SYSTEM PUBLIC "${SEMMAP_KISS_ICP_SOURCE}/cpp" "${SEMMAP_SOPHUS_INCLUDE_DIR}")
+  target_compile_definitions(kiss_icp_peer PUBLIC SOPHUS_USE_BASIC_LOGGING=1)
+  target_link_libraries(kiss_icp_peer PUBLIC Eigen3::Eigen TBB::tbb tsl::robin_map)
+  target_link_libraries(odometry_bench PRIVATE kiss_icp_peer)
+  target_compile_definitions(odometry_bench PRIVATE SEMMAP_WITH_KISS_ICP=1)
+  message(STATUS "odometry_bench: KISS-ICP peer from ${SEMMAP_KISS_ICP_SOURCE}")
+else()
+  message(STATUS "odometry_bench: KISS-ICP peer skipped (configure with -DSEMMAP_KISS_ICP_SOURCE=DIR "
+                 "-DSEMMAP_SOPHUS_INCLUDE_DIR=DIR; bench/peers/kiss_icp.sh)")
+endif()
