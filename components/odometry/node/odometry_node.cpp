@@ -67,7 +67,7 @@ class OdometryNode : public runtime::Component {
           counters_.samples_in++;
         },
         context.robot_id, on_error);
-    context.logger.info("lidar odometry: resolutions " + std::to_string(options_.registration.resolutions_m.size()) +
+    context.logger.info("lidar odometry: resolutions " + std::to_string(options_.scan_registration().resolutions_m.size()) +
                         " levels, keyframe every " + format_number(options_.keyframe_translation_m) + " m / " +
                         format_number(options_.keyframe_rotation_rad * 180.0 / M_PI) + " deg, prior " +
                         (use_wheel_odometry_ ? "wheel odometry" : "constant velocity"));

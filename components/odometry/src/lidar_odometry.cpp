@@ -55,11 +55,29 @@ std::optional<OptionError> LidarOdometryOptions::Validate() const {
     e->field = "correlative." + e->field;
     return e;
   }
+  if (!registration.planar) {
+    if (auto e = scan_registration().Validate()) {
+      if (e->field == "resolutions_m") e->field = "resolutions_3d_m";
+      else if (e->field == "coarse_tolerance_factor") e->field = "coarse_tolerance_factor_3d";
+      else e->field = "registration." + e->field;
+      return e;
+    }
+  }
   return std::nullopt;
+}
+
+RegistrationOptions LidarOdometryOptions::scan_registration() const {
+  RegistrationOptions r = registration;
+  if (!r.planar) {
+    r.resolutions_m = resolutions_3d_m;
+    r.coarse_tolerance_factor = coarse_tolerance_factor_3d;
+  }
+  return r;
 }
 
 LidarOdometry::LidarOdometry(const LidarOdometryOptions& options) : options_(options) {
   if (auto e = options_.Validate()) throw std::invalid_argument("odometry: " + e->field + ": " + e->rule);
+  options_.registration = options_.scan_registration();
   for (double r : options_.registration.resolutions_m) grid_options_.push_back(grid_options_for(options_.registration, r));
 }
 

@@ -34,6 +34,14 @@ struct LidarOdometryOptions {
     r.coarse_tolerance_factor = 1.0;
     return r;
   }();
+  // 3D lidars (registration.planar false) register on these levels, with coarse levels converged to
+  // coarse_tolerance_factor_3d x the tolerances, instead of registration.resolutions_m and
+  // registration.coarse_tolerance_factor, which the planar (2D laser) path keeps. Chosen on the
+  // shipped worlds (coop_like, orkla_like, two_halls; docs/methods/mapping.md): against {2, 1, 0.5}
+  // at factor 1, 1.4-2.0x the scans/s at the same or lower ATE. The 1 m level mostly re-converged
+  // what the 2 m level had found (coop_like: 22 Newton iterations a scan, now 9).
+  std::vector<double> resolutions_3d_m = {2.0, 0.5};
+  double coarse_tolerance_factor_3d = 10.0;
   double min_range_m = 0.5;              // m, closer returns are the robot itself
   double max_range_m = 60.0;             // m
   double voxel_m = 0.2;                  // m, leaf of the scan's voxel filter (0: off)
@@ -57,6 +65,9 @@ struct LidarOdometryOptions {
   CorrelativeOptions correlative;
 
   std::optional<OptionError> Validate() const;
+  // What scans are registered with: registration, with the 3D levels and coarse tolerance above
+  // unless registration.planar.
+  RegistrationOptions scan_registration() const;
 };
 
 // What one scan produced.

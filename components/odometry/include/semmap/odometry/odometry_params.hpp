@@ -8,8 +8,10 @@
 namespace semmap::odometry {
 
 inline void read_odometry_options(const config::Node& params, LidarOdometryOptions& o) {
-  o.registration.resolutions_m = params.optional_list("resolutions_m", o.registration.resolutions_m);
   o.registration.planar = params.optional("planar", o.registration.planar);
+  // resolutions_m: the levels of the path that runs (3D unless planar).
+  std::vector<double>& levels = o.registration.planar ? o.registration.resolutions_m : o.resolutions_3d_m;
+  levels = params.optional_list("resolutions_m", levels);
   o.min_range_m = params.optional("min_range_m", o.min_range_m);
   o.max_range_m = params.optional("max_range_m", o.max_range_m);
   o.voxel_m = params.optional("voxel_m", o.voxel_m);
@@ -26,6 +28,7 @@ inline void read_odometry_options(const config::Node& params, LidarOdometryOptio
   auto error = o.Validate();
   if (error && error->field == "keyframe_rotation_rad") error->field = "keyframe_rotation_deg";
   if (error && error->field == "prior_sigma_rotation_rad") error->field = "prior_sigma_rotation_deg";
+  if (error && (error->field == "resolutions_3d_m" || error->field == "registration.resolutions_m")) error->field = "resolutions_m";
   params.check(error);
 }
 
