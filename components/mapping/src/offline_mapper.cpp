@@ -1,6 +1,7 @@
 #include "semmap/mapping/offline_mapper.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 namespace semmap::mapping {
@@ -33,6 +34,15 @@ MappingOptions planar_laser_defaults() {
   o.odometry.prior_sigma_translation_m = 0.3;
   o.odometry.prior_sigma_rotation_rad = 0.2;
   o.odometry.correlative_2d = true;
+  // The search window covers a whole scan's motion off the constant-velocity guess: these logs turn
+  // up to 35 deg (intel) and 80 deg (others) between two scans, and the guess is off by up to twice
+  // that at every start and stop. Branch and bound keeps the wide window cheap. Free space scored
+  // against: a wall put where the local map's rays saw nothing loses to one put where nothing was
+  // seen (intel 590: a cross junction turned by 84 deg scored 0.91 against the truth's 0.84 on
+  // positive evidence only). Chosen on intel and freiburg-079 (docs/methods/mapping.md).
+  o.odometry.correlative.window_xy_m = 3.0;
+  o.odometry.correlative.window_yaw_rad = 100.0 * M_PI / 180.0;
+  o.odometry.correlative.free_space_penalty = 0.5;
   o.graph.planar = true;
   o.graph.loop_closure.registration.planar = true;
   o.graph.loop_closure.registration.min_points_per_cell = 3;
@@ -99,6 +109,7 @@ MappingResult OfflineMapper::finish() const {
   result.scans = scans_added_;
   result.scans_not_registered = not_registered_;
   result.loop_closures = graph_.loop_closures();
+  result.loop_closure_counts = graph_.loop_closure_counts();
   result.odometry_ms_total = odometry_ms_;
   result.graph_ms_total = graph_ms_;
   return result;

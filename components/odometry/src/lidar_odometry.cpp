@@ -51,6 +51,7 @@ std::optional<OptionError> LidarOdometryOptions::Validate() const {
   if (auto e = require_positive("prior_sigma_rotation_rad", prior_sigma_rotation_rad)) return e;
   if (auto e = require_positive("edge_sigma_min_translation_m", edge_sigma_min_translation_m)) return e;
   if (auto e = require_positive("edge_sigma_min_rotation_rad", edge_sigma_min_rotation_rad)) return e;
+  if (auto e = require_in_range("d2d_max_score_loss", d2d_max_score_loss, 0.0, 1.0)) return e;
   if (auto e = correlative.Validate()) {
     e->field = "correlative." + e->field;
     return e;
@@ -99,6 +100,8 @@ OdometryStep LidarOdometry::process(const PointCloud& scan_sensor,
     predicted = *T_odom_last_ * (T_odom_before_->inverse() * *T_odom_last_);
   }
   predicted = orthonormalised(predicted);
+  step.T_odom_sensor_predicted = predicted;
+  step.T_odom_sensor_matched = predicted;
   if (wheel_T_odom_sensor) wheel_last_ = *wheel_T_odom_sensor;
 
   if (!T_odom_last_) {  // the first scan defines the odometry frame
@@ -136,9 +139,22 @@ OdometryStep LidarOdometry::process(const PointCloud& scan_sensor,
     Eigen::Isometry3d initial = predicted;
     if (options_.correlative_2d && options_.registration.planar && !wheel_T_odom_sensor) {
       const CorrelativeResult match = correlative_match_2d(scan, map_raster_, predicted);
-      if (match.found) initial = match.T_map_scan;
+      if (match.found) {
+        initial = match.T_map_scan;
+        step.T_odom_sensor_matched = initial;
+        step.match_score = match.score;
+      }
     }
     result = register_d2d(scan_grids, map_grids_, initial, options_.registration, prior_at(initial));
+    // D2D refines the search's answer within a cell; one that walks off to a pose the raster scores
+    // clearly worse has left the right basin (seen on csail: 1 deg from the search, 12-17 deg after
+    // D2D), so the search's answer is kept.
+    if (step.match_score >= 0 && result.T_target_source.matrix().allFinite() &&
+        correlative_score_2d(scan, map_raster_, result.T_target_source) < step.match_score - options_.d2d_max_score_loss) {
+      result.T_target_source = initial;
+      result.message = "D2D left the correlative match (raster score fell by more than d2d_max_score_loss); match kept";
+      step.d2d_rejected = true;
+    }
   }
   step.converged = result.converged;
   step.iterations = result.iterations;
@@ -188,7 +204,10 @@ void LidarOdometry::rebuild_local_map() {
   for (const auto& cloud : local_keyframes_odom_) append(map, cloud);
   map_grids_.clear();
   for (const auto& go : grid_options_) map_grids_.emplace_back(map, go);
-  if (options_.correlative_2d && options_.registration.planar) map_raster_ = LikelihoodGrid2D(map, options_.correlative);
+  if (options_.correlative_2d && options_.registration.planar) {
+    map_raster_ = LikelihoodGrid2D(std::vector<PointCloud>(local_keyframes_odom_.begin(), local_keyframes_odom_.end()),
+                                   options_.correlative);
+  }
 }
 
 }  // namespace semmap::odometry

@@ -29,6 +29,7 @@ std::optional<OptionError> CorrelativeOptions::Validate() const {
   if (auto e = require_non_negative("guess_penalty", guess_penalty)) return e;
   if (auto e = require_positive("penalty_distance_m", penalty_distance_m)) return e;
   if (auto e = require_positive("penalty_yaw_rad", penalty_yaw_rad)) return e;
+  if (auto e = require_in_range("free_space_penalty", free_space_penalty, 0.0, 10.0)) return e;
   return std::nullopt;
 }
 
@@ -64,6 +65,71 @@ LikelihoodGrid2D::LikelihoodGrid2D(const PointCloud& map, const CorrelativeOptio
     }
   }
   if (options.branch_and_bound) build_pyramid();
+}
+
+namespace {
+PointCloud concatenated(const std::vector<PointCloud>& scans) {
+  PointCloud all;
+  std::size_t n = 0;
+  for (const auto& s : scans) n += s.points.size();
+  all.points.reserve(n);
+  for (const auto& s : scans) all.points.insert(all.points.end(), s.points.begin(), s.points.end());
+  return all;
+}
+}  // namespace
+
+LikelihoodGrid2D::LikelihoodGrid2D(const std::vector<PointCloud>& scans_map, const CorrelativeOptions& options)
+    : LikelihoodGrid2D(concatenated(scans_map), [&] {
+        CorrelativeOptions o = options;
+        o.branch_and_bound = false;  // the pyramid is built once the free space is in
+        return o;
+      }()) {
+  options_ = options;
+  if (empty()) return;
+  if (options_.free_space_penalty > 0) mark_free_space(scans_map);
+  if (options_.branch_and_bound) build_pyramid();
+}
+
+// Walks every ray from its scan's origin to 3 sigma before its point, cell by cell (Amanatides-Woo),
+// and marks cells with no hit nearby (likelihood below 1 %) as free.
+void LikelihoodGrid2D::mark_free_space(const std::vector<PointCloud>& scans_map) {
+  const double cell = options_.cell_m;
+  const float free_value = static_cast<float>(-options_.free_space_penalty);
+  const double stop_short_m = 3.0 * options_.sigma_m;
+  for (const auto& scan : scans_map) {
+    const Eigen::Vector2d origin = (scan.sensor_origin.head<2>() - origin_m_) / cell;  // in cells
+    for (const auto& p : scan.points) {
+      if (!p.allFinite()) continue;
+      const Eigen::Vector2d end_m = p.head<2>().cast<double>() - origin_m_;
+      const Eigen::Vector2d to_end = end_m / cell - origin;
+      const double length = to_end.norm();
+      const double usable = length - stop_short_m / cell;
+      if (usable <= 0) continue;
+      const Eigen::Vector2d direction = to_end / length;
+      int x = static_cast<int>(std::floor(origin.x())), y = static_cast<int>(std::floor(origin.y()));
+      const int step_x = direction.x() >= 0 ? 1 : -1, step_y = direction.y() >= 0 ? 1 : -1;
+      const double inv_x = direction.x() != 0 ? std::abs(1.0 / direction.x()) : INFINITY;
+      const double inv_y = direction.y() != 0 ? std::abs(1.0 / direction.y()) : INFINITY;
+      double next_x = direction.x() >= 0 ? (x + 1 - origin.x()) * inv_x : (origin.x() - x) * inv_x;
+      double next_y = direction.y() >= 0 ? (y + 1 - origin.y()) * inv_y : (origin.y() - y) * inv_y;
+      double travelled = 0.0;
+      while (travelled < usable) {
+        if (x >= 0 && y >= 0 && x < width_ && y < height_) {
+          float& value = likelihood_[static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(x)];
+          if (value < 0.01f) value = free_value;
+        }
+        if (next_x < next_y) {
+          travelled = next_x;
+          next_x += inv_x;
+          x += step_x;
+        } else {
+          travelled = next_y;
+          next_y += inv_y;
+          y += step_y;
+        }
+      }
+    }
+  }
 }
 
 void LikelihoodGrid2D::build_pyramid() {
@@ -276,6 +342,19 @@ struct CorrelativeSearch {
     return result;
   }
 };
+
+double correlative_score_2d(const PointCloud& scan, const LikelihoodGrid2D& map, const Eigen::Isometry3d& T_map_scan) {
+  if (map.empty()) return 0.0;
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (const auto& p : scan.points) {
+    if (!p.allFinite()) continue;
+    const Eigen::Vector3d q = T_map_scan * p.cast<double>();
+    sum += map.at(q.x(), q.y());
+    ++n;
+  }
+  return n > 0 ? sum / static_cast<double>(n) : 0.0;
+}
 
 CorrelativeResult correlative_match_2d(const PointCloud& scan, const LikelihoodGrid2D& map,
                                        const Eigen::Isometry3d& guess_T_map_scan) {

@@ -63,6 +63,9 @@ struct LidarOdometryOptions {
   // D2D's basin. ~20 ms per 180-beam scan; off by default, on in the 2D laser defaults.
   bool correlative_2d = false;
   CorrelativeOptions correlative;
+  // correlative_2d: D2D's answer is dropped for the search's when the raster scores it lower by
+  // more than this (mean value per point).
+  double d2d_max_score_loss = 0.05;
 
   std::optional<OptionError> Validate() const;
   // What scans are registered with: registration, with the 3D levels and coarse tolerance above
@@ -83,6 +86,12 @@ struct OdometryStep {
   std::size_t points = 0;   // after cropping and filtering
   std::string message;      // the registration's, or why the scan was skipped
   std::optional<Keyframe> keyframe;  // set when this scan became a keyframe
+  // The motion prediction, and (correlative_2d) the search's answer D2D started from with its score
+  // (mean likelihood per point in [0, 1]; negative when no search ran).
+  Eigen::Isometry3d T_odom_sensor_predicted = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_odom_sensor_matched = Eigen::Isometry3d::Identity();
+  double match_score = -1.0;
+  bool d2d_rejected = false;  // D2D's refinement scored worse than the match and was dropped
 };
 
 class LidarOdometry {

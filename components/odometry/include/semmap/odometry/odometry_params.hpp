@@ -22,12 +22,24 @@ inline void read_odometry_options(const config::Node& params, LidarOdometryOptio
   o.prior_sigma_translation_m = params.optional("prior_sigma_translation_m", o.prior_sigma_translation_m);
   o.prior_sigma_rotation_rad = params.optional("prior_sigma_rotation_deg", o.prior_sigma_rotation_rad * 180.0 / M_PI) * M_PI / 180.0;
   o.correlative_2d = params.optional("correlative_2d", o.correlative_2d);
+  o.d2d_max_score_loss = params.optional("d2d_max_score_loss", o.d2d_max_score_loss);
   o.correlative.window_xy_m = params.optional("correlative_window_m", o.correlative.window_xy_m);
   o.correlative.sigma_m = params.optional("correlative_sigma_m", o.correlative.sigma_m);
   o.correlative.window_yaw_rad = params.optional("correlative_window_deg", o.correlative.window_yaw_rad * 180.0 / M_PI) * M_PI / 180.0;
+  o.correlative.guess_penalty = params.optional("correlative_penalty", o.correlative.guess_penalty);
+  o.correlative.free_space_penalty = params.optional("correlative_free_space_penalty", o.correlative.free_space_penalty);
+  o.correlative.penalty_distance_m = params.optional("correlative_penalty_distance_m", o.correlative.penalty_distance_m);
+  o.correlative.penalty_yaw_rad = params.optional("correlative_penalty_deg", o.correlative.penalty_yaw_rad * 180.0 / M_PI) * M_PI / 180.0;
   auto error = o.Validate();
   if (error && error->field == "keyframe_rotation_rad") error->field = "keyframe_rotation_deg";
   if (error && error->field == "prior_sigma_rotation_rad") error->field = "prior_sigma_rotation_deg";
+  if (error && error->field == "correlative.window_xy_m") error->field = "correlative_window_m";
+  if (error && error->field == "correlative.window_yaw_rad") error->field = "correlative_window_deg";
+  if (error && error->field == "correlative.sigma_m") error->field = "correlative_sigma_m";
+  if (error && error->field == "correlative.guess_penalty") error->field = "correlative_penalty";
+  if (error && error->field == "correlative.free_space_penalty") error->field = "correlative_free_space_penalty";
+  if (error && error->field == "correlative.penalty_distance_m") error->field = "correlative_penalty_distance_m";
+  if (error && error->field == "correlative.penalty_yaw_rad") error->field = "correlative_penalty_deg";
   if (error && (error->field == "resolutions_3d_m" || error->field == "registration.resolutions_m")) error->field = "resolutions_m";
   params.check(error);
 }

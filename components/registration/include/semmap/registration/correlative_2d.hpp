@@ -35,6 +35,12 @@ struct CorrelativeOptions {
   double penalty_distance_m = 1.5;  // m
   double penalty_yaw_rad = 0.8;     // rad
   bool branch_and_bound = true;     // false: score every pose of the window (same optimum, slower)
+  // Negative evidence (per point, of a hit's 1): a scan point that lands where the map's own rays
+  // passed through, away from any hit, scores -free_space_penalty instead of 0, so that a pose
+  // which puts the scan's walls in the middle of a room the map saw empty loses to one that puts
+  // them where nothing was seen. 0: positive evidence only. Needs the map built from scans with
+  // their sensor origins (the constructor taking scans).
+  double free_space_penalty = 0.0;
   std::optional<OptionError> Validate() const;
 };
 
@@ -44,13 +50,17 @@ class LikelihoodGrid2D {
   LikelihoodGrid2D() = default;
   // Throws std::invalid_argument when options.Validate() fails.
   LikelihoodGrid2D(const PointCloud& map, const CorrelativeOptions& options);
+  // The same from scans in the map frame, each with its sensor_origin: their rays mark free space
+  // (options.free_space_penalty).
+  LikelihoodGrid2D(const std::vector<PointCloud>& scans_map, const CorrelativeOptions& options);
   bool empty() const { return width_ == 0; }
-  double at(double x_m, double y_m) const;  // 0 outside the raster
+  double at(double x_m, double y_m) const;  // 0 outside the raster; negative in free space
   const CorrelativeOptions& options() const { return options_; }
 
  private:
   friend struct CorrelativeSearch;
   void build_pyramid();
+  void mark_free_space(const std::vector<PointCloud>& scans_map);
   CorrelativeOptions options_;
   Eigen::Vector2d origin_m_ = Eigen::Vector2d::Zero();  // corner of cell (0, 0)
   int width_ = 0, height_ = 0;
@@ -68,6 +78,10 @@ struct CorrelativeResult {
   bool found = false;  // false: no point or an empty map
   std::size_t poses_scored = 0;  // full scores computed (the exhaustive search scores every pose)
 };
+
+// Mean raster value per point of `scan` (sensor frame) at T_map_scan: the search's score at one pose
+// (0 for an empty scan or map).
+double correlative_score_2d(const PointCloud& scan, const LikelihoodGrid2D& map, const Eigen::Isometry3d& T_map_scan);
 
 // Best pose of `scan` (sensor frame) in the map raster within the window around the guess.
 CorrelativeResult correlative_match_2d(const PointCloud& scan, const LikelihoodGrid2D& map,
