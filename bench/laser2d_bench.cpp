@@ -177,10 +177,10 @@ bool run_dataset(const fs::path& log_path, const std::string& name, const fs::pa
     const std::string png = name + (loop_closure ? "_semmap.png" : "_semmap_no_loop.png");
     semmap::mapping::write_map_png((out / png).string(), result.map, result.scan_poses, result.keyframe_poses,
                                    loop_lines(result));
-    char line[256];
-    std::snprintf(line, sizeof line, "%s: %zu keyframes, %zu loop closures accepted of %zu tried, %zu scans not registered\n",
-                  method.c_str(), result.keyframe_poses.size(), result.loop_closures, result.loop_closure_attempts.size(),
-                  result.scans_not_registered);
+    char line[512];
+    std::snprintf(line, sizeof line, "%s: %zu keyframes, %zu scans not registered, %zu loop closures tried: %s\n",
+                  method.c_str(), result.keyframe_poses.size(), result.scans_not_registered,
+                  result.loop_closure_counts.candidates, result.loop_closure_counts.summary().c_str());
     notes += line;
   }
   if (run_peer) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <unordered_set>
 
@@ -30,7 +32,77 @@ Eigen::Isometry3d flattened(const Eigen::Isometry3d& T) {
   return out;
 }
 
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+// Adjoint of T on tangent vectors (translation, rotation): T Exp(xi) T^-1 = Exp(Ad_T xi).
+Matrix6 adjoint(const Eigen::Isometry3d& T) {
+  Matrix6 A = Matrix6::Zero();
+  const Eigen::Matrix3d R = T.linear();
+  A.topLeftCorner<3, 3>() = R;
+  A.bottomRightCorner<3, 3>() = R;
+  A.topRightCorner<3, 3>() = skew(T.translation()) * R;
+  return A;
+}
+
+// A pose with a right-perturbation covariance, composed to first order.
+struct UncertainPose {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  Covariance6 covariance = Covariance6::Zero();
+};
+
+UncertainPose compose(const UncertainPose& a, const UncertainPose& b) {
+  // A Exp(x) B Exp(y) = A B Exp(Ad_{B^-1} x + y)
+  const Matrix6 Ad = adjoint(b.T.inverse());
+  return {a.T * b.T, Ad * a.covariance * Ad.transpose() + b.covariance};
+}
+
+UncertainPose inverse(const UncertainPose& a) {
+  // (A Exp(x))^-1 = A^-1 Exp(-Ad_A x)
+  const Matrix6 Ad = adjoint(a.T);
+  return {a.T.inverse(), Ad * a.covariance * Ad.transpose()};
+}
+
+// chi2 quantile of `sigma` normal sigmas for `dof` degrees of freedom (Wilson-Hilferty: within 2 %
+// of the exact quantile for 3 and 6 dof at 2-4 sigma).
+double chi2_quantile(double sigma, int dof) {
+  const double k = dof;
+  const double c = 1.0 - 2.0 / (9.0 * k) + sigma * std::sqrt(2.0 / (9.0 * k));
+  return k * c * c * c;
+}
+
+// g2o's edge error t2v(T_ij^-1 T_i^-1 T_j) against its information (SE2: x, y, yaw; SE3: x, y, z
+// and the delta quaternion's vector part, w >= 0), as the optimiser's chi2 stage defines it.
+double edge_chi2(PoseGraph::Kind kind, const Eigen::Isometry3d& T_map_i, const Eigen::Isometry3d& T_map_j,
+                 const Eigen::Isometry3d& T_ij, const Eigen::MatrixXd& information) {
+  const Eigen::Isometry3d D = T_ij.inverse() * (T_map_i.inverse() * T_map_j);
+  if (kind == PoseGraph::Kind::kSE2) {
+    const Eigen::Vector3d e(D.translation().x(), D.translation().y(), std::atan2(D.linear()(1, 0), D.linear()(0, 0)));
+    return e.dot(information * e);
+  }
+  Eigen::Quaterniond q(D.linear());
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  Eigen::Matrix<double, 6, 1> e;
+  e << D.translation(), q.vec();
+  return e.dot(information * e);
+}
+
 }  // namespace
+
+std::string LoopClosureCounts::summary() const {
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "accepted %zu (%zu disabled by the optimiser), rejected %zu: not converged %zu, correction %zu, "
+                "overlap %zu, inconsistent %zu; %zu pending",
+                accepted, disabled_by_optimizer, rejected_by_check(), rejected_not_converged, rejected_correction,
+                rejected_overlap, rejected_inconsistent, pending);
+  return line;
+}
 
 Covariance6 floored_covariance(Covariance6 covariance, double sigma_translation_m, double sigma_rotation_rad) {
   if (!covariance.allFinite()) covariance = Covariance6::Zero();
@@ -66,6 +138,12 @@ std::optional<OptionError> LoopClosureOptions::Validate() const {
   if (auto e = require_in_range("max_correction_rad", max_correction_rad, 1e-6, M_PI)) return e;
   if (auto e = require_positive("sigma_min_translation_m", sigma_min_translation_m)) return e;
   if (auto e = require_positive("sigma_min_rotation_rad", sigma_min_rotation_rad)) return e;
+  if (auto e = require_in_range("consistency_window", consistency_window, 1, 1000)) return e;
+  if (auto e = require_in_range("consistency_sigma", consistency_sigma, 0.5, 20.0)) return e;
+  if (auto e = require_positive("dcs_phi", dcs_phi)) return e;
+  if (auto e = require_in_range("dcs_max_rounds", dcs_max_rounds, 1, 100)) return e;
+  if (auto e = require_in_range("dcs_scale_tolerance", dcs_scale_tolerance, 1e-6, 1.0)) return e;
+  if (auto e = require_in_range("dcs_disabled_scale", dcs_disabled_scale, 0.0, 1.0)) return e;
   return std::nullopt;
 }
 
@@ -133,6 +211,8 @@ KeyframeGraphUpdate KeyframeGraph::add(Keyframe keyframe) {
   if (options_.planar) node.T_map_sensor = flattened(node.T_map_sensor);
   node.keyframe = std::move(keyframe);
   nodes_.push_back(std::move(node));
+
+  odometry_edges_.push_back(edges_.size());
   edges_.push_back(odometry_edge);
 
   if (!options_.loop_closure.enabled) return update;
@@ -146,23 +226,122 @@ KeyframeGraphUpdate KeyframeGraph::add(Keyframe keyframe) {
   }
   std::sort(candidates.begin(), candidates.end());
   if (candidates.size() > static_cast<std::size_t>(lc.max_candidates)) candidates.resize(static_cast<std::size_t>(lc.max_candidates));
-  bool accepted_any = false;
+  const std::size_t loops_before = loop_edges_.size();
+  const double max_mahalanobis = std::sqrt(chi2_quantile(lc.consistency_sigma, options_.planar ? 3 : 6));
+  const auto window = static_cast<std::size_t>(lc.consistency_window);
   for (const auto& [distance, old_index] : candidates) {
-    auto attempt = try_loop_closure(old_index, newest);
-    if (!attempt) continue;
-    accepted_any |= attempt->accepted;
-    update.attempts.push_back(std::move(*attempt));
+    Candidate candidate = register_candidate(old_index, newest);
+    ++counts_.candidates;
+    if (candidate.check != Candidate::Check::kPassed) {
+      counts_.rejected_not_converged += candidate.check == Candidate::Check::kNotConverged;
+      counts_.rejected_correction += candidate.check == Candidate::Check::kCorrection;
+      counts_.rejected_overlap += candidate.check == Candidate::Check::kOverlap;
+      update.attempts.push_back(std::move(candidate.attempt));
+      continue;
+    }
+    if (!lc.verify_consistency) {
+      accept(std::move(candidate), update);
+      continue;
+    }
+    // Partners: loops in the graph that the optimiser has not disabled, and waiting candidates of
+    // other new keyframes, with both ends within the window.
+    double best = std::numeric_limits<double>::infinity();
+    for (const std::size_t index : loop_edges_) {
+      const Edge& loop = edges_[index];
+      if (loop.to + window < newest || loop.scale < lc.dcs_disabled_scale) continue;
+      best = std::min(best, cycle_mahalanobis(candidate.edge, loop));
+    }
+    std::vector<Candidate> partners;
+    for (auto it = pending_.begin(); it != pending_.end();) {
+      // The same new keyframe registered twice is not an independent registration.
+      const double d = it->edge.to == newest ? std::numeric_limits<double>::infinity()
+                                             : cycle_mahalanobis(candidate.edge, it->edge);
+      best = std::min(best, d);
+      if (d > max_mahalanobis) {
+        ++it;
+        continue;
+      }
+      it->attempt.consistency_mahalanobis = std::min(it->attempt.consistency_mahalanobis, d);
+      partners.push_back(std::move(*it));
+      it = pending_.erase(it);
+    }
+    candidate.attempt.consistency_mahalanobis = best;
+    if (best > max_mahalanobis) {
+      pending_.push_back(std::move(candidate));
+      continue;
+    }
+    for (auto& partner : partners) accept(std::move(partner), update);
+    accept(std::move(candidate), update);
   }
-  if (accepted_any) optimize(update);
+  // Waiting candidates whose window has passed: no partner can come any more.
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    if (it->edge.to + window > newest) {
+      ++it;
+      continue;
+    }
+    it->attempt.reason = "no consistent loop candidate within " + std::to_string(window) + " keyframes";
+    ++counts_.rejected_inconsistent;
+    update.attempts.push_back(std::move(it->attempt));
+    it = pending_.erase(it);
+  }
+  if (loop_edges_.size() > loops_before) optimize(update);
+  counts_.pending = pending_.size();
+  update.counts = counts_;
   return update;
 }
 
-std::optional<LoopClosureAttempt> KeyframeGraph::try_loop_closure(std::size_t old_index, std::size_t new_index) {
+void KeyframeGraph::accept(Candidate candidate, KeyframeGraphUpdate& update) {
+  candidate.attempt.accepted = true;
+  candidate.attempt.reason = "accepted";
+  loop_edges_.push_back(edges_.size());
+  edges_.push_back(candidate.edge);
+  ++counts_.accepted;
+  update.attempts.push_back(std::move(candidate.attempt));
+}
+
+double KeyframeGraph::cycle_mahalanobis(const Edge& a, const Edge& b) const {
+  const auto window = static_cast<std::size_t>(options_.loop_closure.consistency_window);
+  const auto apart = [](std::size_t x, std::size_t y) { return x > y ? x - y : y - x; };
+  if (apart(a.from, b.from) > window || apart(a.to, b.to) > window) return std::numeric_limits<double>::infinity();
+  // T_from_to along the odometry chain, with its covariance.
+  const auto chain = [&](std::size_t from, std::size_t to) {
+    UncertainPose p;
+    for (std::size_t k = std::min(from, to); k < std::max(from, to); ++k) {
+      const Edge& e = edges_[odometry_edges_[k]];
+      p = compose(p, {e.T_from_to, e.covariance});
+    }
+    return from <= to ? p : inverse(p);
+  };
+  // a.from -a-> a.to -odometry-> b.to -b^-1-> b.from -odometry-> a.from: identity if both are right.
+  UncertainPose cycle = compose(compose(compose({a.T_from_to, a.covariance}, chain(a.to, b.to)),
+                                        inverse({b.T_from_to, b.covariance})),
+                                chain(b.from, a.from));
+  Eigen::Matrix<double, 6, 1> xi;
+  xi << cycle.T.translation(), Eigen::AngleAxisd(cycle.T.linear()).angle() * Eigen::AngleAxisd(cycle.T.linear()).axis();
+  if (options_.planar) {
+    const int axes[3] = {0, 1, 5};
+    Eigen::Vector3d r;
+    Eigen::Matrix3d c;
+    for (int i = 0; i < 3; ++i) {
+      r(i) = xi(axes[i]);
+      for (int j = 0; j < 3; ++j) c(i, j) = cycle.covariance(axes[i], axes[j]);
+    }
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(c);
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return std::numeric_limits<double>::infinity();
+    return std::sqrt(std::max(0.0, r.dot(ldlt.solve(r))));
+  }
+  const Eigen::LDLT<Covariance6> ldlt(cycle.covariance);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return std::numeric_limits<double>::infinity();
+  return std::sqrt(std::max(0.0, xi.dot(ldlt.solve(xi))));
+}
+
+KeyframeGraph::Candidate KeyframeGraph::register_candidate(std::size_t old_index, std::size_t new_index) const {
   const auto start = std::chrono::steady_clock::now();
   const auto& lc = options_.loop_closure;
   const Node& old_node = nodes_[old_index];
   const Node& new_node = nodes_[new_index];
-  LoopClosureAttempt attempt;
+  Candidate candidate;
+  LoopClosureAttempt& attempt = candidate.attempt;
   attempt.old_keyframe = old_node.keyframe.id;
   attempt.new_keyframe = new_node.keyframe.id;
   const Eigen::Isometry3d guess = old_node.T_map_sensor.inverse() * new_node.T_map_sensor;
@@ -176,27 +355,28 @@ std::optional<LoopClosureAttempt> KeyframeGraph::try_loop_closure(std::size_t ol
   attempt.correction_rad = Eigen::AngleAxisd(correction.linear()).angle();
   if (!result.converged) {
     attempt.reason = "registration did not converge: " + result.message;
+    candidate.check = Candidate::Check::kNotConverged;
   } else if (attempt.correction_m > lc.max_correction_m || attempt.correction_rad > lc.max_correction_rad) {
     attempt.reason = "correction too large";
+    candidate.check = Candidate::Check::kCorrection;
   } else {
     attempt.overlap = overlap_fraction(new_node.keyframe.cloud, old_node.keyframe.cloud, result.T_target_source,
                                        lc.overlap_voxel_m);
     if (attempt.overlap < lc.min_overlap) {
       attempt.reason = "overlap too small";
+      candidate.check = Candidate::Check::kOverlap;
     } else {
-      attempt.accepted = true;
-      attempt.reason = "accepted";
-      Edge edge;
+      candidate.check = Candidate::Check::kPassed;
+      Edge& edge = candidate.edge;
       edge.from = old_index;
       edge.to = new_index;
       edge.T_from_to = options_.planar ? flattened(result.T_target_source) : result.T_target_source;
       edge.covariance = floored_covariance(result.covariance, lc.sigma_min_translation_m, lc.sigma_min_rotation_rad);
       edge.loop_closure = true;
-      edges_.push_back(edge);
     }
   }
   attempt.time_ms = elapsed_ms(start);
-  return attempt;
+  return candidate;
 }
 
 PoseGraph KeyframeGraph::to_pose_graph() const {
@@ -215,6 +395,7 @@ PoseGraph KeyframeGraph::to_pose_graph() const {
     edge.to = static_cast<int>(e.to);
     edge.T_from_to = e.T_from_to;
     edge.information = information_from_covariance(graph.kind, e.covariance);
+    if (e.loop_closure) edge.information *= e.scale * e.scale;
     graph.edges.push_back(std::move(edge));
   }
   return graph;
@@ -222,14 +403,36 @@ PoseGraph KeyframeGraph::to_pose_graph() const {
 
 bool KeyframeGraph::optimize(KeyframeGraphUpdate& update) {
   const auto start = std::chrono::steady_clock::now();
-  const OptimizationResult result = pose_graph::optimize(to_pose_graph(), options_.optimizer);
-  for (const auto& v : result.graph.vertices) {
-    nodes_[static_cast<std::size_t>(v.id)].T_map_sensor = v.T_world_vertex;
+  const auto& lc = options_.loop_closure;
+  OptimizerOptions optimizer = options_.optimizer;
+  if (lc.dcs) optimizer.robust_loss = false;  // the scales are the robust kernel; Huber on top would count twice
+  const PoseGraph::Kind kind = options_.planar ? PoseGraph::Kind::kSE2 : PoseGraph::Kind::kSE3;
+  bool converged = false;
+  for (int round = 0; round < (lc.dcs ? lc.dcs_max_rounds : 1); ++round) {
+    const OptimizationResult result = pose_graph::optimize(to_pose_graph(), optimizer);
+    for (const auto& v : result.graph.vertices) nodes_[static_cast<std::size_t>(v.id)].T_map_sensor = v.T_world_vertex;
+    converged = result.converged;
+    update.optimizer_message = result.message;
+    ++update.optimizer_rounds;
+    // s = min(1, 2 phi / (phi + chi2)) under the measured information at this optimum (Agarwal et al.,
+    // eq. 13, the closed-form switch of switchable constraints); re-optimise until no s moves.
+    double largest_change = 0.0;
+    for (const std::size_t index : loop_edges_) {
+      Edge& e = edges_[index];
+      e.chi2 = edge_chi2(kind, nodes_[e.from].T_map_sensor, nodes_[e.to].T_map_sensor, e.T_from_to,
+                         information_from_covariance(kind, e.covariance));
+      if (!lc.dcs) continue;
+      const double scale = std::min(1.0, 2.0 * lc.dcs_phi / (lc.dcs_phi + e.chi2));
+      largest_change = std::max(largest_change, std::abs(scale - e.scale));
+      e.scale = scale;
+    }
+    if (largest_change <= lc.dcs_scale_tolerance) break;
   }
+  counts_.disabled_by_optimizer = static_cast<std::size_t>(std::count_if(
+      loop_edges_.begin(), loop_edges_.end(), [&](std::size_t i) { return edges_[i].scale < lc.dcs_disabled_scale; }));
   update.optimized = true;
   update.optimize_ms = elapsed_ms(start);
-  update.optimizer_message = result.message;
-  return result.converged;
+  return converged;
 }
 
 PointCloud KeyframeGraph::map_cloud(double voxel_m) const {

@@ -86,6 +86,7 @@ int map(const MapArgs& args) {
   std::printf("odometry %.1f s (%.1f scans/s), pose graph %.1f s; map %zu points\n", result.odometry_ms_total / 1000.0,
               odometry_rate, result.graph_ms_total / 1000.0, result.map.size());
   std::printf("wrote trajectory.tum, keyframes.tum, keyframes/, odometry.tum, graph.g2o, map.pcd, map.png to %s\n", args.out_dir.c_str());
+  if (options.graph.loop_closure.enabled) std::printf("loop closures: %s\n", result.loop_closure_counts.summary().c_str());
   return 0;
 }
 

@@ -42,6 +42,7 @@ struct MappingResult {
   std::size_t scans = 0;                 // given to the mapper
   std::size_t scans_not_registered = 0;  // prediction kept (no points, no overlap)
   std::size_t loop_closures = 0;         // accepted
+  pose_graph::LoopClosureCounts loop_closure_counts;  // accepted, rejected by each check, disabled
   double odometry_ms_total = 0.0;
   double graph_ms_total = 0.0;
 };

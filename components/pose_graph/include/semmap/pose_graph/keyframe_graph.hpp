@@ -4,12 +4,20 @@
 // are searched for every new keyframe:
 //   candidates: older keyframes within search_radius_m of it (current estimates) that are at least
 //   min_keyframe_separation keyframes back along the graph, nearest first;
-//   each is registered coarse to fine with D2D-NDT from the current relative estimate and accepted
+//   each is registered coarse to fine with D2D-NDT from the current relative estimate and passes
 //   when it converged, the clouds overlap by at least min_overlap and the correction it implies is
-//   below max_correction_m / max_correction_rad.
+//   below max_correction_m / max_correction_rad;
+//   verification (verify_consistency): a passing candidate enters the graph only once another one,
+//   between keyframes near both of its ends (within consistency_window), closes the cycle
+//   loop_1 * odometry * loop_2^-1 * odometry within consistency_sigma of the cycle's covariance
+//   (pairwise consistency, as in PCM, Mangelson et al. ICRA 2018). Until then it waits; one that
+//   finds no partner within the window is rejected.
 // When a loop closure is accepted, the whole graph is re-optimised with Ceres from the current
-// estimates, with a Huber loss on loop closures so that one wrong loop cannot wreck the map; between
-// loop closures new keyframes are chained on the optimised poses.
+// estimates. Dynamic covariance scaling (Agarwal et al. ICRA 2013) by iterative reweighting: each
+// loop edge's information is scaled by s^2, s = min(1, 2 phi / (phi + chi2)) at the last optimum,
+// and the graph re-optimised until the scales settle, so a wrong loop that passed every check is
+// switched off rather than bending the map. Between loop closures new keyframes are chained on the
+// optimised poses.
 
 #include <cstdint>
 #include <optional>
@@ -50,6 +58,27 @@ struct LoopClosureOptions {
   double sigma_min_translation_m = 0.05;
   double sigma_min_rotation_rad = 0.005;
 
+  // Pairwise consistency. A wrong match (a corridor's repeated structure, a twin room) converges and
+  // overlaps as well as a right one; two independent registrations of different keyframes rarely
+  // agree on the same wrong offset, and the odometry between them is short and exact enough to
+  // tell.
+  bool verify_consistency = true;
+  // Keyframes: a partner's ends lie within this many keyframes of the candidate's (both ends), and a
+  // candidate waits at most this many new keyframes for one.
+  int consistency_window = 5;
+  // The cycle's Mahalanobis distance may be at most the chi2 quantile of this many normal sigmas
+  // (Wilson-Hilferty; over x, y, yaw for planar graphs, 6 dof otherwise).
+  double consistency_sigma = 3.0;
+
+  // Dynamic covariance scaling of loop edges (false: a Huber loss instead, optimizer.huber_delta).
+  bool dcs = true;
+  double dcs_phi = 1.0;           // chi2 at which s is 2/3; Agarwal et al.'s value
+  int dcs_max_rounds = 4;         // optimisations per accepted loop closure at most
+  double dcs_scale_tolerance = 0.05;  // stop when no scale changed by more than this
+  // An edge whose scale is below this counts as disabled by the optimiser (it stays in the graph
+  // with its scale; its information is ~1 % of the measured one at 0.1).
+  double dcs_disabled_scale = 0.1;
+
   std::optional<OptionError> Validate() const;
 };
 
@@ -79,14 +108,40 @@ struct LoopClosureAttempt {
   double correction_m = 0.0;
   double correction_rad = 0.0;
   double time_ms = 0.0;
+  // The consistency check's cycle Mahalanobis distance to the best partner (0 when not checked,
+  // infinity when no partner was found).
+  double consistency_mahalanobis = 0.0;
   std::string reason;  // why it was rejected, or "accepted"
 };
 
+// Loop-closure outcomes since the graph was made. accepted counts edges that entered the graph,
+// disabled_by_optimizer those of them whose scale is below dcs_disabled_scale now.
+struct LoopClosureCounts {
+  std::size_t candidates = 0;  // registered
+  std::size_t accepted = 0;
+  std::size_t rejected_not_converged = 0;
+  std::size_t rejected_correction = 0;
+  std::size_t rejected_overlap = 0;
+  std::size_t rejected_inconsistent = 0;  // no consistent partner within consistency_window
+  std::size_t pending = 0;                // passed the registration checks, waiting for a partner
+  std::size_t disabled_by_optimizer = 0;
+  std::size_t rejected_by_check() const {
+    return rejected_not_converged + rejected_correction + rejected_overlap + rejected_inconsistent;
+  }
+  // "accepted A (D disabled by the optimiser), rejected R: not converged N, correction C, overlap O,
+  // inconsistent I; P pending"
+  std::string summary() const;
+};
+
 struct KeyframeGraphUpdate {
+  // Attempts decided in this update: the new keyframe's, and earlier ones a partner has now
+  // accepted or whose window has now passed.
   std::vector<LoopClosureAttempt> attempts;
   bool optimized = false;
+  int optimizer_rounds = 0;  // optimisations run (dynamic covariance scaling re-optimises)
   double optimize_ms = 0.0;
   std::string optimizer_message;
+  LoopClosureCounts counts;  // after this update
 };
 
 class KeyframeGraph {
@@ -98,8 +153,12 @@ class KeyframeGraph {
   struct Edge {
     std::size_t from = 0, to = 0;  // node indices
     Eigen::Isometry3d T_from_to = Eigen::Isometry3d::Identity();
-    Covariance6 covariance = Covariance6::Identity();
+    Covariance6 covariance = Covariance6::Identity();  // as measured
     bool loop_closure = false;
+    // Loop closures: dynamic covariance scaling s, the information used is s^2 times the measured
+    // one (to_pose_graph too); chi2 under the measured information at the last optimum.
+    double scale = 1.0;
+    double chi2 = 0.0;
   };
 
   // Throws std::invalid_argument naming the field when options.Validate() fails.
@@ -112,21 +171,37 @@ class KeyframeGraph {
 
   const std::vector<Node>& nodes() const { return nodes_; }
   const std::vector<Edge>& edges() const { return edges_; }
-  std::size_t loop_closures() const;
+  std::size_t loop_closures() const;  // loop edges in the graph, disabled ones included
+  const LoopClosureCounts& loop_closure_counts() const { return counts_; }
   // T_map_odom of the latest keyframe: maps odometry poses into the corrected map.
   Eigen::Isometry3d T_map_odom() const;
-  // The graph in g2o form (vertex i = node i, vertex 0 fixed); information from the covariances.
+  // The graph in g2o form (vertex i = node i, vertex 0 fixed); information from the covariances,
+  // loop edges' scaled by scale^2 (a disabled loop is written with its small information).
   PoseGraph to_pose_graph() const;
   // All keyframe clouds in the map frame at the current estimates, voxel-filtered (0: not filtered).
   PointCloud map_cloud(double voxel_m) const;
 
  private:
-  std::optional<LoopClosureAttempt> try_loop_closure(std::size_t old_index, std::size_t new_index);
+  struct Candidate {
+    enum class Check { kPassed, kNotConverged, kCorrection, kOverlap };
+    Check check = Check::kNotConverged;
+    LoopClosureAttempt attempt;
+    Edge edge;  // from = old node, to = new node
+  };
+  // Registers and applies the registration checks; the edge is set when they pass.
+  Candidate register_candidate(std::size_t old_index, std::size_t new_index) const;
+  // Mahalanobis distance of the cycle a * odometry * b^-1 * odometry (infinity if out of window).
+  double cycle_mahalanobis(const Edge& a, const Edge& b) const;
+  void accept(Candidate candidate, KeyframeGraphUpdate& update);
   bool optimize(KeyframeGraphUpdate& update);
 
   KeyframeGraphOptions options_;
   std::vector<Node> nodes_;
   std::vector<Edge> edges_;
+  std::vector<std::size_t> odometry_edges_;  // [k]: the edge from node k to node k + 1
+  std::vector<std::size_t> loop_edges_;      // accepted loop edges, in order of acceptance
+  std::vector<Candidate> pending_;
+  LoopClosureCounts counts_;
 };
 
 // Fraction of the source's voxels (voxel_m) that fall, after T_target_source, in a voxel the target

@@ -17,6 +17,13 @@ inline void read_keyframe_graph_options(const config::Node& params, KeyframeGrap
   lc.overlap_voxel_m = params.optional("overlap_voxel_m", lc.overlap_voxel_m);
   lc.max_correction_m = params.optional("max_correction_m", lc.max_correction_m);
   lc.registration.resolutions_m = params.optional_list("loop_resolutions_m", lc.registration.resolutions_m);
+  lc.verify_consistency = params.optional("verify_consistency", lc.verify_consistency);
+  lc.consistency_window = params.optional("consistency_window", lc.consistency_window);
+  lc.consistency_sigma = params.optional("consistency_sigma", lc.consistency_sigma);
+  lc.dcs = params.optional("dcs", lc.dcs);
+  lc.dcs_phi = params.optional("dcs_phi", lc.dcs_phi);
+  lc.dcs_max_rounds = params.optional("dcs_max_rounds", lc.dcs_max_rounds);
+  lc.dcs_disabled_scale = params.optional("dcs_disabled_scale", lc.dcs_disabled_scale);
   o.planar = params.optional("planar", o.planar);
   o.optimizer.huber_delta = params.optional("huber_delta", o.optimizer.huber_delta);
   auto error = o.Validate();
