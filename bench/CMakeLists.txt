@@ -41,6 +41,13 @@ target_compile_definitions(laser2d_bench PRIVATE ${PCL_DEFINITIONS} SEMMAP_SOURC
 semmap_target_defaults(laser2d_bench)
 target_compile_options(laser2d_bench PRIVATE -Wno-array-bounds)  # GCC 12 false positive inside PCL's ICP SVD
 
+# The 2D mapping's robustness suite: the shared CARMEN logs with broken stamps, dropped scans and
+# no-return beams, each against its clean run.
+add_executable(laser2d_robustness_bench laser2d_robustness_bench.cpp)
+target_link_libraries(laser2d_robustness_bench PRIVATE semmap::mapping)
+target_compile_definitions(laser2d_robustness_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+semmap_target_defaults(laser2d_robustness_bench)
+
 # Lidar odometry on one core beside PCL's NDT as scan-to-scan odometry, and mapping with and
 # without loop closure, on the simulated warehouses.
 add_executable(mapping_bench mapping_bench.cpp)
