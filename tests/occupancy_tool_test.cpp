@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <limits>
+#include <regex>
 #include <nlohmann/json.hpp>
 
 #include "process_harness.hpp"
@@ -79,9 +80,11 @@ TEST(OccupancyTool, BadInputIsNamedAndExitsTwo) {
 
   run = run_semmap({"occupancy", "--map-dir", dir + "/map", "--out", dir + "/bad", "--resolution", "0.002"}, dir);
   EXPECT_EQ(run.exit_code, 2);
-  // The 2D grid's cell limit is met before the voxels' memory limit (max_memory_mb).
-  EXPECT_NE(run.err.find("35978 x 17335 cells at resolution_m 0.002 m, more than the limit max_grid_cells = 100000000"),
-            std::string::npos) << run.err;
+  // The 2D grid's cell limit is met before the voxels' memory limit (max_memory_mb). The extent is
+  // the mapped route's (~72 x 35 m), which moves by centimetres with the odometry's defaults.
+  EXPECT_TRUE(std::regex_search(run.err, std::regex(R"(the keyframes span 7\d\.\d+ x 3\d\.\d+ m: \d{5} x \d{5} cells at )"
+                                                    R"(resolution_m 0\.002 m, more than the limit max_grid_cells = 100000000)")))
+      << run.err;
 
   run = run_semmap({"occupancy", "--map-dir", dir + "/sim", "--out", dir + "/bad"}, dir);
   EXPECT_EQ(run.exit_code, 2);

@@ -86,14 +86,16 @@ void OccupancyMapper::add_keyframe(std::int64_t stamp_ns, PointCloud cloud_senso
   Held held;
   held.cloud = std::move(cloud_sensor);
   held.T_map_sensor = T_map_sensor;
-  keyframes_[stamp_ns] = std::move(held);
+  keyframes_[KeyframeKey{stamp_ns, arrivals_++}] = std::move(held);
 }
 
 std::size_t OccupancyMapper::set_poses(const Trajectory& poses_map) {
   std::size_t matched = 0;
+  std::map<std::int64_t, std::size_t> seen;  // poses of each stamp so far
   for (const PoseStamped& pose : poses_map) {
-    const auto it = keyframes_.find(pose.stamp_ns);
-    if (it == keyframes_.end() || !pose.T_frame_body.matrix().allFinite()) continue;
+    auto it = keyframes_.lower_bound(KeyframeKey{pose.stamp_ns, 0});
+    for (std::size_t skip = seen[pose.stamp_ns]++; skip > 0 && it != keyframes_.end() && it->first.stamp_ns == pose.stamp_ns; --skip) ++it;
+    if (it == keyframes_.end() || it->first.stamp_ns != pose.stamp_ns || !pose.T_frame_body.matrix().allFinite()) continue;
     it->second.T_map_sensor = pose.T_frame_body;
     ++matched;
   }
@@ -156,10 +158,10 @@ bool OccupancyMapper::admit_keyframes(OccupancyUpdate& update) {
     }
     return false;
   }
-  std::vector<std::int64_t> over;
+  std::vector<KeyframeKey> over;
   // The mapped keyframes first: a new one must not evict what the map already shows.
   for (const bool traced : {true, false}) {
-    for (auto& [stamp, k] : keyframes_) {
+    for (auto& [key, k] : keyframes_) {
       if (k.T_map_sensor_traced.has_value() != traced) continue;
       update_reach_xy(k);
       const Eigen::Vector2d with_lo = lo.cwiseMin(k.reach_min_m), with_hi = hi.cwiseMax(k.reach_max_m);
@@ -169,14 +171,14 @@ bool OccupancyMapper::admit_keyframes(OccupancyUpdate& update) {
         hi = with_hi;
         continue;
       }
-      update.rejected.push_back({stamp, too_large(extent, options_.resolution_m, options_.limits)});
-      over.push_back(stamp);
+      update.rejected.push_back({key.stamp_ns, too_large(extent, options_.resolution_m, options_.limits)});
+      over.push_back(key);
     }
   }
   bool traced_dropped = false;
-  for (const std::int64_t stamp : over) {
-    traced_dropped = traced_dropped || keyframes_.at(stamp).T_map_sensor_traced.has_value();
-    keyframes_.erase(stamp);
+  for (const KeyframeKey& key : over) {
+    traced_dropped = traced_dropped || keyframes_.at(key).T_map_sensor_traced.has_value();
+    keyframes_.erase(key);
   }
   std::sort(update.rejected.begin(), update.rejected.end(),
             [](const RejectedKeyframe& a, const RejectedKeyframe& b) { return a.stamp_ns < b.stamp_ns; });
@@ -306,7 +308,7 @@ OccupancyUpdate OccupancyMapper::update() {
                                                          {k.reach_max_m.x(), k.reach_max_m.y(), 0.0}})) {
         rebuild_needed = true;
         extra_margin_m = options_.grow_margin_m;
-        update.reason = "keyframe at " + std::to_string(stamp) + " ns sees beyond the map";
+        update.reason = "keyframe at " + std::to_string(stamp.stamp_ns) + " ns sees beyond the map";
         break;
       }
     }
@@ -338,7 +340,7 @@ std::optional<double> OccupancyMapper::sensor_height_m() const {
 
 Trajectory OccupancyMapper::keyframe_poses() const {
   Trajectory poses;
-  for (const auto& [stamp, k] : keyframes_) poses.push_back({stamp, k.T_map_sensor});
+  for (const auto& [key, k] : keyframes_) poses.push_back({key.stamp_ns, k.T_map_sensor});
   return poses;
 }
 

@@ -234,6 +234,23 @@ PointCloud wall_scan() {
 
 Eigen::Isometry3d at_xy(double x_m, double y_m) { return Eigen::Isometry3d(Eigen::Translation3d(x_m, y_m, 0.0)); }
 
+// Issue 19: csail's 406 scans carry two stamps and orebro's are all 0. Keyframes of one stamp are
+// all kept (one replaced the other: a map of 2 keyframes), and poses of one stamp go to them in order.
+TEST(OccupancyMapper, KeyframesThatShareAStampAreAllMappedAndTakeTheirPosesInOrder) {
+  OccupancyMapper mapper(OccupancyOptions{});
+  for (int k = 0; k < 4; ++k) mapper.add_keyframe(0, wall_scan(), at_xy(0.0, 0.0));
+  EXPECT_EQ(mapper.keyframes(), 4u);
+  Trajectory poses;
+  for (int k = 0; k < 4; ++k) poses.push_back({0, at_xy(2.0 * k, 0.0)});
+  EXPECT_EQ(mapper.set_poses(poses), 4u);
+  const Trajectory held = mapper.keyframe_poses();
+  ASSERT_EQ(held.size(), 4u);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(held[static_cast<std::size_t>(k)].T_frame_body.translation().x(), 2.0 * k);
+  EXPECT_EQ(mapper.set_poses({{0, at_xy(9.0, 0.0)}, {5, at_xy(1.0, 0.0)}}), 1u);  // stamp 5: no keyframe
+  EXPECT_EQ(mapper.keyframe_poses().front().T_frame_body.translation().x(), 9.0);
+  EXPECT_EQ(mapper.update().keyframes_inserted, 4u);
+}
+
 // Issue 18: a live node failed for good on one keyframe 141 km away; it now drops that keyframe.
 TEST(OccupancyMapper, AKeyframeBeyondTheCellLimitIsDroppedAndTheNextOnesAreStillMapped) {
   OccupancyOptions options;

@@ -71,11 +71,13 @@ class OccupancyMapper {
   // Throws std::invalid_argument naming the field when options.Validate() fails.
   explicit OccupancyMapper(const OccupancyOptions& options);
 
-  // Stores a keyframe; it is raytraced at the next update(). A keyframe with a stamp already held
-  // replaces it. Throws std::invalid_argument for a pose or sensor origin that is not finite.
+  // Stores a keyframe; it is raytraced at the next update(). A keyframe whose stamp is already held
+  // is kept beside the other (real logs repeat stamps: csail's 406 scans carry two). Throws
+  // std::invalid_argument for a pose or sensor origin that is not finite.
   void add_keyframe(std::int64_t stamp_ns, PointCloud cloud_sensor, const Eigen::Isometry3d& T_map_sensor);
-  // New map-frame poses of held keyframes, matched by stamp (others are ignored); returns how
-  // many matched.
+  // New map-frame poses of held keyframes, matched by stamp (others are ignored); poses that
+  // share a stamp go to the keyframes of that stamp in the order they were added. Returns how many
+  // matched.
   std::size_t set_poses(const Trajectory& poses_map);
 
   // Raytraces what is new, or rebuilds when a keyframe moved beyond the tolerance or saw beyond the
@@ -117,7 +119,14 @@ class OccupancyMapper {
   void rebuild(OccupancyUpdate& update, double extra_margin_m);
 
   OccupancyOptions options_;
-  std::map<std::int64_t, Held> keyframes_;  // by stamp
+  // By stamp, then by the order of arrival (a repeated stamp is a second keyframe, not a replacement).
+  struct KeyframeKey {
+    std::int64_t stamp_ns = 0;
+    std::uint64_t arrival = 0;
+    bool operator<(const KeyframeKey& o) const { return stamp_ns != o.stamp_ns ? stamp_ns < o.stamp_ns : arrival < o.arrival; }
+  };
+  std::map<KeyframeKey, Held> keyframes_;
+  std::uint64_t arrivals_ = 0;
   std::unique_ptr<VoxelOccupancyMap> map_;
   std::optional<Floor> ground_;
   bool planar_ = false;
