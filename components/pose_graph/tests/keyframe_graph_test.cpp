@@ -203,7 +203,9 @@ TEST(KeyframeGraph, RightLoopsInARoomAreAcceptedAndKeepTheirFullWeight) {
 
 TEST(KeyframeGraph, AWrongLoopWithoutAConsistentPartnerIsRejectedByTheCheck) {
   constexpr int twin = 52;
-  KeyframeGraph graph(laser_options());
+  KeyframeGraphOptions options = laser_options();
+  options.loop_closure.verify_consistency = true;
+  KeyframeGraph graph(options);
   const RoomRun run = run_room(graph, twin);
   const LoopClosureCounts& c = graph.loop_closure_counts();
   std::printf("loop closure %.3f m; %s\n", run.max_error_m, c.summary().c_str());
@@ -215,8 +217,7 @@ TEST(KeyframeGraph, AWrongLoopWithoutAConsistentPartnerIsRejectedByTheCheck) {
 
 TEST(KeyframeGraph, AWrongLoopThatPassesEveryCheckIsDisabledByTheOptimiser) {
   constexpr int twin = 52;
-  KeyframeGraphOptions options = laser_options();
-  options.loop_closure.verify_consistency = false;
+  KeyframeGraphOptions options = laser_options();  // verify_consistency off, as by default
   KeyframeGraph graph(options);
   const RoomRun run = run_room(graph, twin);
   const LoopClosureCounts& c = graph.loop_closure_counts();

@@ -7,7 +7,7 @@
 //   each is registered coarse to fine with D2D-NDT from the current relative estimate and passes
 //   when it converged, the clouds overlap by at least min_overlap and the correction it implies is
 //   below max_correction_m / max_correction_rad;
-//   verification (verify_consistency): a passing candidate enters the graph only once another one,
+//   verification (verify_consistency, off by default): a passing candidate enters the graph only once another one,
 //   between keyframes near both of its ends (within consistency_window), closes the cycle
 //   loop_1 * odometry * loop_2^-1 * odometry within consistency_sigma of the cycle's covariance
 //   (pairwise consistency, as in PCM, Mangelson et al. ICRA 2018). Until then it waits; one that
@@ -61,8 +61,10 @@ struct LoopClosureOptions {
   // Pairwise consistency. A wrong match (a corridor's repeated structure, a twin room) converges and
   // overlaps as well as a right one; two independent registrations of different keyframes rarely
   // agree on the same wrong offset, and the odometry between them is short and exact enough to
-  // tell.
-  bool verify_consistency = true;
+  // tell. Off by default: on intel with the odometry of 2026-12-21 it took the ATE from 0.081 to
+  // 0.49 m together with dcs (0.15 m with Huber instead), freiburg-079 0.076 -> 0.075 m
+  // (docs/methods/mapping.md, "How loops are verified and rejected").
+  bool verify_consistency = false;
   // Keyframes: a partner's ends lie within this many keyframes of the candidate's (both ends), and a
   // candidate waits at most this many new keyframes for one.
   int consistency_window = 5;
