@@ -7,7 +7,9 @@
 //   5 % max range       5 % of the beams (uniform, seed 2) set to 50 m, the "no return" cut
 // A variant passes when its ATE (SE(2)-aligned, poses matched by scan order) is within 1.5x the
 // clean run's. Prints a markdown table per log and a summary.
-//   laser2d_robustness_bench [--only NAME] [--out DIR]
+//   laser2d_robustness_bench [--only NAME] [--out DIR] [--params FILE] [--variant TEXT]
+// --params: mapping options over the 2D defaults (semmap map's format); --variant: only the
+// variants whose name contains TEXT.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +20,7 @@
 #include <vector>
 
 #include "semmap/core/carmen.hpp"
+#include "semmap/mapping/mapping_params.hpp"
 #include "semmap/mapping/offline_mapper.hpp"
 #include "semmap/mapping/scan_sources.hpp"
 #include "semmap/mapping/trajectory_metrics.hpp"
@@ -31,6 +34,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr double kMaxRangeM = 50.0;  // as `semmap map --carmen`
 constexpr double kAllowedAteRatio = 1.5;
+std::string params_file;  // --params
 
 struct Variant {
   std::string name;
@@ -87,8 +91,9 @@ Outcome map_and_score(const CarmenLog& log, const fs::path& path) {
   Outcome outcome;
   outcome.warnings = source->warnings();
   const auto start = Clock::now();
-  const semmap::mapping::MappingResult result =
-      semmap::mapping::run_mapping(*source, semmap::mapping::planar_laser_defaults());
+  semmap::mapping::MappingOptions mapping = semmap::mapping::planar_laser_defaults();
+  if (!params_file.empty()) semmap::mapping::read_mapping_params(params_file, mapping);
+  const semmap::mapping::MappingResult result = semmap::mapping::run_mapping(*source, mapping);
   outcome.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   // Stamps by input index on both sides: the scan order is the only pairing a broken stamp leaves.
   Trajectory estimate = result.scan_poses;
@@ -111,15 +116,19 @@ Outcome map_and_score(const CarmenLog& log, const fs::path& path) {
 
 int main(int argc, char** argv) {
   fs::path out = "/tmp/laser2d_robustness";
-  std::string only;
+  std::string only, variant_filter;
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
     if (a == "--only" && i + 1 < argc) {
       only = argv[++i];
     } else if (a == "--out" && i + 1 < argc) {
       out = argv[++i];
+    } else if (a == "--params" && i + 1 < argc) {
+      params_file = argv[++i];
+    } else if (a == "--variant" && i + 1 < argc) {
+      variant_filter = argv[++i];
     } else {
-      std::printf("usage: laser2d_robustness_bench [--only NAME] [--out DIR]\n");
+      std::printf("usage: laser2d_robustness_bench [--only NAME] [--out DIR] [--params FILE] [--variant TEXT]\n");
       return 2;
     }
   }
@@ -144,6 +153,7 @@ int main(int argc, char** argv) {
     std::printf("| as recorded | %zu | %.3f | 1.00 | %.3f | %.1f | |\n", clean.scans, clean.ate_m, clean.rpe5_m, clean.seconds);
     std::fflush(stdout);
     for (const Variant& variant : variants()) {
+      if (variant.name.find(variant_filter) == std::string::npos) continue;
       CarmenLog changed = original;
       variant.apply(changed);
       const Outcome o = map_and_score(changed, out / (name + "_variant.log"));
