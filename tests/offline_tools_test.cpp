@@ -230,7 +230,13 @@ TEST(OfflineToolsOptimize, Optimises2DLoopWithMissingVertexLines) {
     EXPECT_EQ(j.at("vertices").get<int>(), 8);
     EXPECT_EQ(j.at("edges").get<int>(), 8);
     EXPECT_EQ(j.at("kind").get<std::string>(), "se2");
-    EXPECT_LT(j.at("final_cost").get<double>(), j.at("initial_cost").get<double>());
+    // After a chordal start the chi2 stage is skipped (its costs are null); otherwise it lowers chi2.
+    EXPECT_EQ(j.at("chi2_stage_ran").get<bool>(), init != "chordal");
+    if (init != "chordal") {
+      EXPECT_LT(j.at("final_cost").get<double>(), j.at("initial_cost").get<double>());
+    } else {
+      EXPECT_TRUE(j.at("final_cost").is_null());
+    }
     EXPECT_LE(j.at("final_se_sync").get<double>(), j.at("initial_se_sync").get<double>());
     EXPECT_TRUE(j.at("converged").get<bool>());
     EXPECT_GT(j.at("iterations").get<int>(), 0);
@@ -261,9 +267,15 @@ TEST(OfflineToolsOptimize, HumanOutputNamesBothCosts) {
   const ToolRun run = run_semmap({"optimize", dir + "/in.g2o", "--out", dir + "/out.g2o", "--robust"}, dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("8 vertices, 8 edges (2D)"), std::string::npos) << run.out;
-  EXPECT_NE(run.out.find("chi2 cost"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("chi2 stage skipped (after a chordal start"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("SE-Sync objective f: initial "), std::string::npos) << run.out;
   EXPECT_TRUE(fs::exists(dir + "/out.g2o"));
+  const ToolRun as_given =
+      run_semmap({"optimize", dir + "/in.g2o", "--out", dir + "/out.g2o", "--robust", "--init", "as-given"}, dir);
+  ASSERT_EQ(as_given.exit_code, 0) << as_given.err;
+  EXPECT_NE(as_given.out.find("chi2 cost (1/2 sum e^T I e, g2o's error, Huber on loop closures): initial "),
+            std::string::npos) << as_given.out;
+  EXPECT_NE(as_given.out.find(", after the chi2 stage "), std::string::npos) << as_given.out;
   fs::remove_all(dir);
 }
 
@@ -282,7 +294,7 @@ TEST(OfflineToolsOptimize, CubicleLikeInformationIsReadWithOneWarningOnStderr) {
   const std::string warning = "warning: " + dir + "/in.g2o:5: 2 of 3 edges (the first on this line)";
   EXPECT_NE(run.err.find("semmap optimize: " + warning), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("cross terms (I14 .. I36) dropped"), std::string::npos) << run.err;
-  EXPECT_LT(nlohmann::json::parse(run.out).at("final_cost").get<double>(), 1e-12);
+  EXPECT_LT(nlohmann::json::parse(run.out).at("final_se_sync").get<double>(), 1e-12);
   const ToolRun info = run_semmap({"info", dir + "/in.g2o"}, dir);
   ASSERT_EQ(info.exit_code, 0) << info.err;
   EXPECT_NE(info.err.find("semmap info: " + warning), std::string::npos) << info.err;
@@ -338,7 +350,8 @@ TEST(OfflineToolsOptimize, Optimises3DLoop) {
   EXPECT_EQ(j.at("kind").get<std::string>(), "se3");
   EXPECT_EQ(j.at("vertices").get<int>(), 6);
   EXPECT_EQ(j.at("edges").get<int>(), 6);
-  EXPECT_LT(j.at("final_cost").get<double>(), j.at("initial_cost").get<double>());
+  EXPECT_FALSE(j.at("chi2_stage_ran").get<bool>());  // chordal start (the default)
+  EXPECT_LT(j.at("final_se_sync").get<double>(), j.at("initial_se_sync").get<double>());
   EXPECT_TRUE(j.at("converged").get<bool>());
   const PoseGraph out = read_g2o(dir + "/out.g2o");
   ASSERT_EQ(out.vertices.size(), 6u);

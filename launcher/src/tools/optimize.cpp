@@ -93,8 +93,11 @@ int run_optimize(const OptimizeArgs& args) {
     j["vertices"] = graph.vertices.size();
     j["edges"] = graph.edges.size();
     j["kind"] = planar ? "se2" : "se3";
-    j["initial_cost"] = r.initial_cost;
-    j["final_cost"] = r.final_cost;
+    // The chi2 stage is skipped after a chordal start (it only moves away from the SE-Sync optimum):
+    // its costs are then null, not 0.
+    j["chi2_stage_ran"] = r.chi2_stage_ran;
+    j["initial_cost"] = r.chi2_stage_ran ? nlohmann::ordered_json(r.initial_cost) : nlohmann::ordered_json(nullptr);
+    j["final_cost"] = r.chi2_stage_ran ? nlohmann::ordered_json(r.final_cost) : nlohmann::ordered_json(nullptr);
     j["initial_se_sync"] = r.initial_se_sync;
     j["final_se_sync"] = r.final_se_sync;
     j["iterations"] = r.iterations;
@@ -107,10 +110,15 @@ int run_optimize(const OptimizeArgs& args) {
   std::cout << std::setprecision(std::numeric_limits<double>::max_digits10);
   std::cout << args.in << ": " << graph.vertices.size() << " vertices, " << graph.edges.size() << " edges ("
             << (planar ? "2D" : "3D") << ")\n";
-  std::cout << "chi2 cost (1/2 sum e^T I e, g2o's error" << (args.robust ? ", Huber on loop closures" : "")
-            << "): initial " << r.initial_cost << ", final " << r.final_cost << "\n";
-  std::cout << "SE-Sync objective f: initial " << r.initial_se_sync << ", after the chi2 stage " << r.stage1_se_sync
-            << ", final " << r.final_se_sync << "\n";
+  if (r.chi2_stage_ran) {
+    std::cout << "chi2 cost (1/2 sum e^T I e, g2o's error" << (args.robust ? ", Huber on loop closures" : "")
+              << "): initial " << r.initial_cost << ", final " << r.final_cost << "\n";
+    std::cout << "SE-Sync objective f: initial " << r.initial_se_sync << ", after the chi2 stage " << r.stage1_se_sync
+              << ", final " << r.final_se_sync << "\n";
+  } else {
+    std::cout << "chi2 stage skipped (after a chordal start it only moves away from the SE-Sync optimum)\n";
+    std::cout << "SE-Sync objective f: initial " << r.initial_se_sync << ", final " << r.final_se_sync << "\n";
+  }
   std::cout << std::setprecision(6);
   std::cout << r.iterations << " iterations, converged " << (r.converged ? "yes" : "no") << ", " << args.init
             << " initialisation " << r.init_time_ms << " ms, optimisation " << r.time_ms << " ms\n";
@@ -136,8 +144,9 @@ Tool add_optimize(CLI::App& app) {
   command->add_flag("--robust", args->robust, "Huber loss on loop closures (edges between non-consecutive ids)");
   command->add_option("--max-iterations", args->max_iterations, "Ceres iterations per stage")->capture_default_str();
   command->add_flag("--json", args->json,
-                    "print one JSON object: vertices, edges, kind, initial_cost, final_cost (chi2), initial_se_sync, "
-                    "final_se_sync (SE-Sync f), iterations, converged, init_time_ms, time_ms");
+                    "print one JSON object: vertices, edges, kind, chi2_stage_ran, initial_cost, final_cost (chi2; null "
+                    "when the stage was skipped), initial_se_sync, final_se_sync (SE-Sync f), iterations, converged, "
+                    "init_time_ms, time_ms");
   return {command, [=] { return run_optimize(*args); }};
 }
 
