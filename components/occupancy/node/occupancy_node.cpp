@@ -17,6 +17,7 @@
 
 #include "semmap/core/format.hpp"
 #include "semmap/core/map_server.hpp"
+#include "semmap/occupancy/keyframe_pairing.hpp"
 #include "semmap/occupancy/occupancy_mapper.hpp"
 #include "semmap/occupancy/occupancy_params.hpp"
 #include "semmap/occupancy/occupancy_render.hpp"
@@ -89,7 +90,7 @@ class OccupancyNode : public runtime::Component {
     try {
       while (auto event = events_.pop()) {
         if (auto* keyframe = std::get_if<Keyframe>(&*event)) {
-          waiting_[keyframe->stamp_ns] = std::move(keyframe->cloud);
+          waiting_.add(keyframe->stamp_ns, std::move(keyframe->cloud));
         } else {
           poses_ = std::get<Trajectory>(std::move(*event));
         }
@@ -130,17 +131,7 @@ class OccupancyNode : public runtime::Component {
 
   // Keyframes are raytraced at the pose graph's pose, so they wait for it.
   void place_waiting_keyframes() {
-    std::map<std::int64_t, const Eigen::Isometry3d*> pose_at;
-    for (const PoseStamped& p : poses_) pose_at[p.stamp_ns] = &p.T_frame_body;
-    for (auto it = waiting_.begin(); it != waiting_.end();) {
-      const auto pose = pose_at.find(it->first);
-      if (pose == pose_at.end()) {
-        ++it;
-        continue;
-      }
-      mapper_->add_keyframe(it->first, std::move(it->second), *pose->second);
-      it = waiting_.erase(it);
-    }
+    waiting_.place(poses_, *mapper_);
     mapper_->set_poses(poses_);
   }
 
@@ -170,7 +161,7 @@ class OccupancyNode : public runtime::Component {
   runtime::ComponentContext* context_ = nullptr;
   std::unique_ptr<OccupancyMapper> mapper_;
   runtime::WorkQueue<Event> events_;  // unbounded: keyframes are lossless
-  std::map<std::int64_t, PointCloud> waiting_;  // keyframe clouds by stamp, until their pose arrives
+  WaitingKeyframes waiting_;  // keyframe clouds until their pose arrives
   Trajectory poses_;
   std::unique_ptr<runtime::Reader<msg::KeyframePubSubType>> keyframe_reader_;
   std::unique_ptr<runtime::Reader<msg::TrajectoryPubSubType>> poses_reader_;
