@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -22,6 +23,7 @@
 
 #include "../components/core/tests/corpus.hpp"
 #include "process_harness.hpp"
+#include "semmap/core/carmen.hpp"
 #include "semmap/core/g2o.hpp"
 #include "semmap/core/pcd.hpp"
 #include "semmap/core/synthetic_scans.hpp"
@@ -475,6 +477,56 @@ TEST(OfflineToolsMap, MapsTheSyntheticRoomAndWritesEveryOutput) {
   }
   EXPECT_EQ(read_g2o(dir + "/map/graph.g2o").vertices.size(), read_tum(dir + "/map/keyframes.tum").size());
   EXPECT_GT(read_pcd(dir + "/map/map.pcd").size(), 100u);
+  fs::remove_all(dir);
+}
+
+// A CARMEN log as orebro's: every stamp 0, and a laser error code (32.767 m) below the range cut
+// for the beams that see no wall. Mapped anyway, with one warning for each, and the weakest scan
+// matches named. Scans of an L-shaped room (a rectangle would slide along its long walls), the
+// laser at x = 1 .. 5.5 m, 0.5 m a scan, turning 5 deg a scan.
+TEST(OfflineToolsMap, ACarmenLogWithZeroStampsAndAnErrorCodeMapsWithOneWarningEach) {
+  const std::string dir = make_temp_dir("map_carmen_quirks");
+  // Walls as segments (m): an 8 x 6 room with a 3 x 2 block cut out of one corner.
+  const std::vector<std::array<double, 4>> walls = {{0, 0, 8, 0}, {8, 0, 8, 4}, {8, 4, 5, 4}, {5, 4, 5, 6},
+                                                    {5, 6, 0, 6}, {0, 6, 0, 0}};
+  CarmenLog log;
+  for (int k = 0; k < 10; ++k) {
+    LaserScan2D scan;
+    scan.laser_pose = Eigen::Vector3d(1.0 + 0.5 * k, 2.0, 0.087 * k);
+    scan.odom_pose = scan.laser_pose;
+    scan.angle_min_rad = -M_PI / 2;
+    scan.angle_increment_rad = carmen_flaser_angle_increment_rad(181);
+    for (int b = 0; b < 181; ++b) {
+      const double a = scan.laser_pose.z() + scan.angle_min_rad + b * scan.angle_increment_rad;
+      const Eigen::Vector2d o = scan.laser_pose.head<2>(), d(std::cos(a), std::sin(a));
+      double best = 32.767;  // the error code: no wall within reach
+      for (const auto& w : walls) {
+        const Eigen::Vector2d p(w[0], w[1]), e(w[2] - w[0], w[3] - w[1]);
+        const double den = d.x() * e.y() - d.y() * e.x();
+        if (std::abs(den) < 1e-12) continue;
+        const Eigen::Vector2d q = p - o;
+        const double t = (q.x() * e.y() - q.y() * e.x()) / den, u = (q.x() * d.y() - q.y() * d.x()) / den;
+        if (t > 0 && u >= 0 && u <= 1 && t < best) best = t;
+      }
+      scan.ranges_m.push_back(static_cast<float>(b % 9 == 0 ? 32.767 : best));  // every 9th beam: error code
+    }
+    log.front_scans.push_back(scan);
+  }
+  write_carmen(dir + "/quirks.log", log);
+  const ToolRun run = run_semmap({"map", "--carmen", dir + "/quirks.log", "--out", dir + "/map"}, dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.err.find("semmap map: warning: " + dir + "/quirks.log: all 10 scans carry the same stamp (0)"),
+            std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("readings of 32.767 m and above (the log's largest, repeated: a laser error code) are taken as "
+                         "no return"),
+            std::string::npos) << run.err;
+  EXPECT_NE(run.out.find("scan matching: "), std::string::npos) << run.out;
+  const Trajectory estimate = read_tum(dir + "/map/trajectory.tum");
+  ASSERT_EQ(estimate.size(), 10u);
+  for (std::size_t k = 0; k < 10; ++k) {  // the map frame is the first scan's
+    const Eigen::Vector2d want(0.5 * static_cast<double>(k), 0.0);
+    EXPECT_LT((estimate[k].T_frame_body.translation().head<2>() - want).norm(), 0.05) << "scan " << k;
+  }
   fs::remove_all(dir);
 }
 

@@ -1,5 +1,6 @@
 #include "semmap/mapping/offline_mapper.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -68,6 +69,8 @@ void OfflineMapper::add(const ScanInput& input) {
   ++scans_added_;
   const odometry::OdometryStep step = odometry_.process(input.scan, input.wheel_T_odom_sensor);
   odometry_ms_ += step.time_ms;
+  if (step.match_score >= 0) match_scores_.emplace_back(scans_added_ - 1, step.match_score);
+  d2d_rejected_ += step.d2d_rejected;
   if (odometry_.keyframe_count() == 0) {  // no keyframe yet: the scan had no points
     ++not_registered_;
     return;
@@ -110,6 +113,13 @@ MappingResult OfflineMapper::finish() const {
   result.scans_not_registered = not_registered_;
   result.loop_closures = graph_.loop_closures();
   result.loop_closure_counts = graph_.loop_closure_counts();
+  std::vector<std::pair<std::size_t, double>> by_score = match_scores_;
+  std::stable_sort(by_score.begin(), by_score.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+  result.weak_matches = static_cast<std::size_t>(std::count_if(
+      by_score.begin(), by_score.end(), [](const auto& m) { return m.second < MappingResult::kWeakMatchScore; }));
+  if (by_score.size() > 5) by_score.resize(5);
+  result.weakest_matches = by_score;
+  result.d2d_rejected = d2d_rejected_;
   result.odometry_ms_total = odometry_ms_;
   result.graph_ms_total = graph_ms_;
   return result;

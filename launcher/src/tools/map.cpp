@@ -87,6 +87,13 @@ int map(const MapArgs& args) {
               odometry_rate, result.graph_ms_total / 1000.0, result.map.size());
   std::printf("wrote trajectory.tum, keyframes.tum, keyframes/, odometry.tum, graph.g2o, map.pcd, map.png to %s\n", args.out_dir.c_str());
   if (options.graph.loop_closure.enabled) std::printf("loop closures: %s\n", result.loop_closure_counts.summary().c_str());
+  if (!result.weakest_matches.empty()) {
+    // Where the odometry is most likely wrong: a user looks there first (map.png, trajectory.tum).
+    std::printf("scan matching: %zu scans scored below %.1f, %zu D2D refinements dropped; weakest:", result.weak_matches,
+                mapping::MappingResult::kWeakMatchScore, result.d2d_rejected);
+    for (const auto& [index, score] : result.weakest_matches) std::printf(" scan %zu (%.2f)", index, score);
+    std::printf("\n");
+  }
   return 0;
 }
 

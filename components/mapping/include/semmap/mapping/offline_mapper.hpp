@@ -43,6 +43,13 @@ struct MappingResult {
   std::size_t scans_not_registered = 0;  // prediction kept (no points, no overlap)
   std::size_t loop_closures = 0;         // accepted
   pose_graph::LoopClosureCounts loop_closure_counts;  // accepted, rejected by each check, disabled
+  // 2D correlative matching: the scans whose match scored lowest (input index, mean raster value
+  // per point), lowest first, at most 5, and how many scored below kWeakMatchScore; D2D
+  // refinements dropped for scoring worse than the match. Where the map is most likely wrong.
+  static constexpr double kWeakMatchScore = 0.5;
+  std::vector<std::pair<std::size_t, double>> weakest_matches;
+  std::size_t weak_matches = 0;
+  std::size_t d2d_rejected = 0;
   double odometry_ms_total = 0.0;
   double graph_ms_total = 0.0;
 };
@@ -68,6 +75,8 @@ class OfflineMapper {
   pose_graph::KeyframeGraph graph_;
   std::vector<ScanRecord> scans_;
   std::vector<pose_graph::LoopClosureAttempt> attempts_;
+  std::vector<std::pair<std::size_t, double>> match_scores_;  // input index, score (2D correlative)
+  std::size_t d2d_rejected_ = 0;
   std::size_t scans_added_ = 0;
   std::size_t not_registered_ = 0;
   double odometry_ms_ = 0.0;
