@@ -40,6 +40,7 @@
 #include <pcl/registration/ndt.h>
 
 #include "pin_cpu.hpp"
+#include "timing.hpp"
 #include "semmap/core/cloud_filters.hpp"
 #include "semmap/mapping/map_render.hpp"
 #include "semmap/mapping/offline_mapper.hpp"
@@ -55,10 +56,10 @@ namespace {
 
 using namespace semmap;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
-using Clock = std::chrono::steady_clock;
+using bench::Clock;
+using bench::ms_since;
+using bench::Timing;
 constexpr double kPi = 3.14159265358979323846;
-
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 struct SimulatedRun {
   std::vector<mapping::ScanInput> scans;
@@ -98,25 +99,6 @@ SimulatedRun simulate(const std::string& world_name, double duration_s, double a
                run.path_m, run.mean_points, ms_since(t0) / 1000.0);
   return run;
 }
-
-struct Timing {
-  std::vector<double> ms;
-  double total() const {
-    double s = 0.0;
-    for (double v : ms) s += v;
-    return s;
-  }
-  double mean() const { return ms.empty() ? 0.0 : total() / static_cast<double>(ms.size()); }
-  double percentile(double p) const {
-    if (ms.empty()) return 0.0;
-    std::vector<double> v = ms;
-    std::sort(v.begin(), v.end());
-    const auto k = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size()))) - 1;
-    return v[std::min(k, v.size() - 1)];
-  }
-  double max() const { return ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end()); }
-  double rate() const { return total() > 0 ? 1000.0 * static_cast<double>(ms.size()) / total() : 0.0; }
-};
 
 struct OdometryRun {
   Timing timing;

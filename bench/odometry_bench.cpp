@@ -48,6 +48,7 @@
 #endif
 
 #include "pin_cpu.hpp"
+#include "timing.hpp"
 #include "semmap/core/tum.hpp"
 #include "semmap/mapping/trajectory_metrics.hpp"
 #include "semmap/odometry/lidar_odometry.hpp"
@@ -57,9 +58,9 @@
 namespace {
 
 using namespace semmap;
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+using bench::Clock;
+using bench::ms_since;
+using bench::Timing;
 
 struct SimulatedRun {
   std::vector<PointCloud> scans;  // sensor frame
@@ -98,24 +99,6 @@ SimulatedRun simulate(const std::string& world_name, double duration_s) {
                world_name.c_str(), run.scans.size(), run.path_m, run.turned_deg, run.mean_points, ms_since(t0) / 1000.0);
   return run;
 }
-
-struct Timing {
-  std::vector<double> ms;
-  double total() const {
-    double s = 0.0;
-    for (double v : ms) s += v;
-    return s;
-  }
-  double mean() const { return ms.empty() ? 0.0 : total() / static_cast<double>(ms.size()); }
-  double percentile(double p) const {
-    if (ms.empty()) return 0.0;
-    std::vector<double> v = ms;
-    std::sort(v.begin(), v.end());
-    const auto k = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size()))) - 1;
-    return v[std::min(k, v.size() - 1)];
-  }
-  double rate() const { return total() > 0 ? 1000.0 * static_cast<double>(ms.size()) / total() : 0.0; }
-};
 
 struct OdometryRun {
   Timing timing;
