@@ -14,6 +14,7 @@
 #include "semmap/core/pcd.hpp"
 #include "semmap/core/ply.hpp"
 #include "semmap/core/tum.hpp"
+#include "semmap/mapping/stamp_facts.hpp"
 
 namespace semmap::mapping {
 namespace {
@@ -108,22 +109,14 @@ class CarmenSource : public ScanSource {
 
 std::optional<std::string> stamp_problem(const std::vector<std::int64_t>& stamps_ns) {
   if (stamps_ns.size() < 2) return std::nullopt;
-  std::vector<std::int64_t> sorted = stamps_ns;
-  std::sort(sorted.begin(), sorted.end());
-  const std::size_t distinct = static_cast<std::size_t>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
-  std::size_t backwards = 0;
-  for (std::size_t i = 1; i < stamps_ns.size(); ++i) backwards += stamps_ns[i] < stamps_ns[i - 1];
-  const std::string n = std::to_string(stamps_ns.size());
+  const StampFacts f = stamp_facts(stamps_ns);
+  const std::string n = std::to_string(f.count);
   const std::string how = "; scans are taken in file order and motion is predicted per scan, so mapping goes on";
-  if (distinct == 1) {
-    return "all " + n + " scans carry the same stamp" + (sorted.front() == 0 ? " (0)" : "") + how;
-  }
-  if (distinct < stamps_ns.size() || backwards > 0) {
-    std::string text = n + " scans carry " + std::to_string(distinct) + " distinct stamps";
-    if (backwards > 0) text += ", " + std::to_string(backwards) + " going back in time";
-    return text + how;
-  }
-  return std::nullopt;
+  if (f.distinct == 1) return "all " + n + " scans carry the same stamp" + (f.all_zero ? " (0)" : "") + how;
+  if (f.increasing()) return std::nullopt;
+  std::string text = n + " scans carry " + std::to_string(f.distinct) + " distinct stamps";
+  if (f.backwards > 0) text += ", " + std::to_string(f.backwards) + " going back in time";
+  return text + how;
 }
 
 std::optional<double> saturated_reading_m(const CarmenLog& log, double max_range_m) {

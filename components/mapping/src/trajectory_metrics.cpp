@@ -8,6 +8,8 @@
 
 #include <Eigen/Geometry>
 
+#include "semmap/mapping/stamp_facts.hpp"
+
 namespace semmap::mapping {
 namespace {
 
@@ -74,19 +76,15 @@ PosePairs associate(const Trajectory& estimate, const Trajectory& reference, std
 std::optional<std::string> stamp_problem(const Trajectory& trajectory) {
   const std::size_t n = trajectory.size();
   if (n < 2) return std::nullopt;
-  if (std::all_of(trajectory.begin(), trajectory.end(), [](const PoseStamped& p) { return p.stamp_ns == 0; })) {
-    return "all " + std::to_string(n) + " stamps are 0";
-  }
   std::vector<std::int64_t> stamps(n);
   for (std::size_t i = 0; i < n; ++i) stamps[i] = trajectory[i].stamp_ns;
-  std::sort(stamps.begin(), stamps.end());
-  const auto distinct = static_cast<std::size_t>(std::unique(stamps.begin(), stamps.end()) - stamps.begin());
-  if (distinct < n) return std::to_string(distinct) + " distinct stamps for " + std::to_string(n) + " poses";
-  for (std::size_t i = 1; i < n; ++i) {
-    if (trajectory[i].stamp_ns < trajectory[i - 1].stamp_ns) {
-      return "the stamps decrease at pose " + std::to_string(i + 1) + " of " + std::to_string(n) + " (" +
-             seconds(trajectory[i].stamp_ns) + " after " + seconds(trajectory[i - 1].stamp_ns) + ")";
-    }
+  const StampFacts f = stamp_facts(stamps);
+  if (f.all_zero) return "all " + std::to_string(n) + " stamps are 0";
+  if (f.distinct < n) return std::to_string(f.distinct) + " distinct stamps for " + std::to_string(n) + " poses";
+  if (f.backwards > 0) {
+    const std::size_t i = f.first_backwards;
+    return "the stamps decrease at pose " + std::to_string(i + 1) + " of " + std::to_string(n) + " (" +
+           seconds(trajectory[i].stamp_ns) + " after " + seconds(trajectory[i - 1].stamp_ns) + ")";
   }
   return std::nullopt;
 }
