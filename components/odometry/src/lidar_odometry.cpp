@@ -205,8 +205,9 @@ void LidarOdometry::rebuild_local_map() {
   map_grids_.clear();
   for (const auto& go : grid_options_) map_grids_.emplace_back(map, go);
   if (options_.correlative_2d && options_.registration.planar) {
-    map_raster_ = LikelihoodGrid2D(std::vector<PointCloud>(local_keyframes_odom_.begin(), local_keyframes_odom_.end()),
-                                   options_.correlative);
+    std::vector<const PointCloud*> keyframes;
+    for (const auto& cloud : local_keyframes_odom_) keyframes.push_back(&cloud);
+    map_raster_ = LikelihoodGrid2D(map, keyframes, options_.correlative);
   }
 }
 

@@ -67,19 +67,9 @@ LikelihoodGrid2D::LikelihoodGrid2D(const PointCloud& map, const CorrelativeOptio
   if (options.branch_and_bound) build_pyramid();
 }
 
-namespace {
-PointCloud concatenated(const std::vector<PointCloud>& scans) {
-  PointCloud all;
-  std::size_t n = 0;
-  for (const auto& s : scans) n += s.points.size();
-  all.points.reserve(n);
-  for (const auto& s : scans) all.points.insert(all.points.end(), s.points.begin(), s.points.end());
-  return all;
-}
-}  // namespace
-
-LikelihoodGrid2D::LikelihoodGrid2D(const std::vector<PointCloud>& scans_map, const CorrelativeOptions& options)
-    : LikelihoodGrid2D(concatenated(scans_map), [&] {
+LikelihoodGrid2D::LikelihoodGrid2D(const PointCloud& map, const std::vector<const PointCloud*>& scans_map,
+                                   const CorrelativeOptions& options)
+    : LikelihoodGrid2D(map, [&] {
         CorrelativeOptions o = options;
         o.branch_and_bound = false;  // the pyramid is built once the free space is in
         return o;
@@ -92,11 +82,12 @@ LikelihoodGrid2D::LikelihoodGrid2D(const std::vector<PointCloud>& scans_map, con
 
 // Walks every ray from its scan's origin to 3 sigma before its point, cell by cell (Amanatides-Woo),
 // and marks cells with no hit nearby (likelihood below 1 %) as free.
-void LikelihoodGrid2D::mark_free_space(const std::vector<PointCloud>& scans_map) {
+void LikelihoodGrid2D::mark_free_space(const std::vector<const PointCloud*>& scans_map) {
   const double cell = options_.cell_m;
   const float free_value = static_cast<float>(-options_.free_space_penalty);
   const double stop_short_m = 3.0 * options_.sigma_m;
-  for (const auto& scan : scans_map) {
+  for (const PointCloud* scan_ptr : scans_map) {
+    const PointCloud& scan = *scan_ptr;
     const Eigen::Vector2d origin = (scan.sensor_origin.head<2>() - origin_m_) / cell;  // in cells
     for (const auto& p : scan.points) {
       if (!p.allFinite()) continue;

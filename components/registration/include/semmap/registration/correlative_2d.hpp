@@ -50,9 +50,9 @@ class LikelihoodGrid2D {
   LikelihoodGrid2D() = default;
   // Throws std::invalid_argument when options.Validate() fails.
   LikelihoodGrid2D(const PointCloud& map, const CorrelativeOptions& options);
-  // The same from scans in the map frame, each with its sensor_origin: their rays mark free space
-  // (options.free_space_penalty).
-  LikelihoodGrid2D(const std::vector<PointCloud>& scans_map, const CorrelativeOptions& options);
+  // The same, and the rays of scans_map (map frame, each from its sensor_origin; map holds their
+  // points) mark free space (options.free_space_penalty).
+  LikelihoodGrid2D(const PointCloud& map, const std::vector<const PointCloud*>& scans_map, const CorrelativeOptions& options);
   bool empty() const { return width_ == 0; }
   double at(double x_m, double y_m) const;  // 0 outside the raster; negative in free space
   const CorrelativeOptions& options() const { return options_; }
@@ -60,7 +60,7 @@ class LikelihoodGrid2D {
  private:
   friend struct CorrelativeSearch;
   void build_pyramid();
-  void mark_free_space(const std::vector<PointCloud>& scans_map);
+  void mark_free_space(const std::vector<const PointCloud*>& scans_map);
   CorrelativeOptions options_;
   Eigen::Vector2d origin_m_ = Eigen::Vector2d::Zero();  // corner of cell (0, 0)
   int width_ = 0, height_ = 0;
