@@ -327,7 +327,6 @@ struct CorrelativeSearch {
     result.found = true;
     result.poses_scored = problem.scored;
     result.score = best.sum / static_cast<double>(points.size());
-    result.objective = best.value / static_cast<double>(points.size());
     result.T_map_scan.translation().head<2>() = best.t;
     result.T_map_scan.linear() =
         Eigen::AngleAxisd(best.yaw - guess_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * guess.linear();

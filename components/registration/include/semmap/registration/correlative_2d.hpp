@@ -75,7 +75,6 @@ class LikelihoodGrid2D {
 struct CorrelativeResult {
   Eigen::Isometry3d T_map_scan = Eigen::Isometry3d::Identity();
   double score = 0.0;  // mean likelihood per point at the best pose, in [0, 1]
-  double objective = 0.0;  // what was maximised: score minus the guess penalty, per point
   bool found = false;  // false: no point or an empty map
   std::size_t poses_scored = 0;  // full scores computed (the exhaustive search scores every pose)
 };
