@@ -182,6 +182,7 @@ bool run_dataset(const fs::path& log_path, const std::string& name, const fs::pa
                   method.c_str(), result.keyframe_poses.size(), result.scans_not_registered,
                   result.loop_closure_counts.candidates, result.loop_closure_counts.summary().c_str());
     notes += line;
+    notes += method + ": odometry hypotheses: " + result.hypothesis_counts.summary() + "\n";
   }
   if (run_peer) {
     const auto start = Clock::now();

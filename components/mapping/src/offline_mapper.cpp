@@ -12,6 +12,10 @@ std::optional<OptionError> MappingOptions::Validate() const {
     e->field = "odometry." + e->field;
     return e;
   }
+  if (auto e = hypotheses.Validate()) {
+    e->field = "odometry.hypotheses." + e->field;
+    return e;
+  }
   if (auto e = graph.Validate()) {
     e->field = "pose_graph." + e->field;
     return e;
@@ -44,6 +48,11 @@ MappingOptions planar_laser_defaults() {
   o.odometry.correlative.window_xy_m = 3.0;
   o.odometry.correlative.window_yaw_rad = 100.0 * M_PI / 180.0;
   o.odometry.correlative.free_space_penalty = 0.5;
+  // Where two poses fit a scan nearly alike (within 0.05 per point), both are followed and the
+  // following scans decide (multi_hypothesis_odometry.hpp): a greedy choice took a wrong door or
+  // turn once or twice per log and the map never recovered. Three branches, chosen before the
+  // logs were run with it; intel and freiburg-079 unchanged (0.081 -> 0.079, 0.076 -> 0.079 m).
+  o.hypotheses.max_hypotheses = 3;
   o.graph.planar = true;
   o.graph.loop_closure.registration.planar = true;
   o.graph.loop_closure.registration.min_points_per_cell = 3;
@@ -63,15 +72,22 @@ const MappingOptions& validated(const MappingOptions& options) {
 }  // namespace
 
 OfflineMapper::OfflineMapper(const MappingOptions& options)
-    : options_(validated(options)), odometry_(options.odometry), graph_(options.graph) {}
+    : options_(validated(options)), odometry_(options.odometry, options.hypotheses), graph_(options.graph) {}
 
 void OfflineMapper::add(const ScanInput& input) {
   ++scans_added_;
-  const odometry::OdometryStep step = odometry_.process(input.scan, input.wheel_T_odom_sensor);
-  odometry_ms_ += step.time_ms;
-  if (step.match_score >= 0) match_scores_.emplace_back(scans_added_ - 1, step.match_score);
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<odometry::DecidedStep> decided = odometry_.process(input.scan, input.wheel_T_odom_sensor);
+  // Every branch's registrations, not only the decided steps' own time.
+  odometry_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  for (const odometry::DecidedStep& d : decided) add_decided(d);
+}
+
+void OfflineMapper::add_decided(const odometry::DecidedStep& decided) {
+  const odometry::OdometryStep& step = decided.step;
+  if (step.match_score >= 0) match_scores_.emplace_back(decided.scan_index, step.match_score);
   d2d_rejected_ += step.d2d_rejected;
-  if (odometry_.keyframe_count() == 0) {  // no keyframe yet: the scan had no points
+  if (graph_.nodes().empty() && !step.keyframe) {  // no keyframe yet: the scan had no points
     ++not_registered_;
     return;
   }
@@ -84,15 +100,16 @@ void OfflineMapper::add(const ScanInput& input) {
   }
   const auto& keyframe = graph_.nodes().back().keyframe;
   ScanRecord record;
-  record.stamp_ns = input.scan.stamp_ns;
-  record.input_index = scans_added_ - 1;
+  record.stamp_ns = step.stamp_ns;
+  record.input_index = decided.scan_index;
   record.keyframe = graph_.nodes().size() - 1;
   record.T_keyframe_sensor = keyframe.T_odom_sensor.inverse() * step.T_odom_sensor;
   record.T_odom_sensor = step.T_odom_sensor;
   scans_.push_back(record);
 }
 
-MappingResult OfflineMapper::finish() const {
+MappingResult OfflineMapper::finish() {
+  for (const odometry::DecidedStep& d : odometry_.finish()) add_decided(d);
   MappingResult result;
   const auto& nodes = graph_.nodes();
   for (const ScanRecord& s : scans_) {
@@ -120,6 +137,7 @@ MappingResult OfflineMapper::finish() const {
   if (by_score.size() > 5) by_score.resize(5);
   result.weakest_matches = by_score;
   result.d2d_rejected = d2d_rejected_;
+  result.hypothesis_counts = odometry_.counts();
   result.odometry_ms_total = odometry_ms_;
   result.graph_ms_total = graph_ms_;
   return result;

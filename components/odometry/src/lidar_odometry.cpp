@@ -82,24 +82,54 @@ LidarOdometry::LidarOdometry(const LidarOdometryOptions& options) : options_(opt
   for (double r : options_.registration.resolutions_m) grid_options_.push_back(grid_options_for(options_.registration, r));
 }
 
-OdometryStep LidarOdometry::process(const PointCloud& scan_sensor,
-                                    const std::optional<Eigen::Isometry3d>& wheel_T_odom_sensor) {
-  const auto start = std::chrono::steady_clock::now();
-  OdometryStep step;
-  step.stamp_ns = scan_sensor.stamp_ns;
+PointCloud LidarOdometry::filtered(const PointCloud& scan_sensor) const {
   PointCloud scan = crop_range(scan_sensor, options_.min_range_m, options_.max_range_m);
   scan = voxel_filter(scan, options_.voxel_m);
   scan.frame_id = "sensor";
-  step.points = scan.size();
+  return scan;
+}
 
-  // Prediction: wheel increment when available, else constant velocity, else standing still.
+Eigen::Isometry3d LidarOdometry::prediction(const std::optional<Eigen::Isometry3d>& wheel_T_odom_sensor) const {
+  // Wheel increment when available, else constant velocity, else standing still.
   Eigen::Isometry3d predicted = T_odom_last_.value_or(Eigen::Isometry3d::Identity());
   if (T_odom_last_ && wheel_T_odom_sensor && wheel_last_) {
     predicted = *T_odom_last_ * (wheel_last_->inverse() * *wheel_T_odom_sensor);
   } else if (T_odom_last_ && T_odom_before_) {
     predicted = *T_odom_last_ * (T_odom_before_->inverse() * *T_odom_last_);
   }
-  predicted = orthonormalised(predicted);
+  return orthonormalised(predicted);
+}
+
+bool LidarOdometry::searches_correlatively(const std::optional<Eigen::Isometry3d>& wheel_T_odom_sensor) const {
+  return options_.correlative_2d && options_.registration.planar && !wheel_T_odom_sensor && map_raster_;
+}
+
+std::vector<CorrelativeResult> LidarOdometry::candidates(const PointCloud& scan_sensor,
+                                                         const CorrelativeCandidateOptions& candidates) const {
+  if (!T_odom_last_ || !searches_correlatively(std::nullopt)) return {};
+  const PointCloud scan = filtered(scan_sensor);
+  if (scan.empty()) return {};
+  return correlative_candidates_2d(scan, *map_raster_, prediction(std::nullopt), candidates);
+}
+
+OdometryStep LidarOdometry::process(const PointCloud& scan_sensor,
+                                    const std::optional<Eigen::Isometry3d>& wheel_T_odom_sensor) {
+  return process_impl(scan_sensor, wheel_T_odom_sensor, nullptr);
+}
+
+OdometryStep LidarOdometry::process_from(const PointCloud& scan_sensor, const CorrelativeResult& match) {
+  return process_impl(scan_sensor, std::nullopt, &match);
+}
+
+OdometryStep LidarOdometry::process_impl(const PointCloud& scan_sensor,
+                                         const std::optional<Eigen::Isometry3d>& wheel_T_odom_sensor,
+                                         const CorrelativeResult* given_match) {
+  const auto start = std::chrono::steady_clock::now();
+  OdometryStep step;
+  step.stamp_ns = scan_sensor.stamp_ns;
+  const PointCloud scan = filtered(scan_sensor);
+  step.points = scan.size();
+  const Eigen::Isometry3d predicted = prediction(wheel_T_odom_sensor);
   step.T_odom_sensor_predicted = predicted;
   step.T_odom_sensor_matched = predicted;
   if (wheel_T_odom_sensor) wheel_last_ = *wheel_T_odom_sensor;
@@ -137,20 +167,20 @@ OdometryStep LidarOdometry::process(const PointCloud& scan_sensor,
     };
     // The prior sits at D2D's initial guess: the prediction, or the correlative search's answer.
     Eigen::Isometry3d initial = predicted;
-    if (options_.correlative_2d && options_.registration.planar && !wheel_T_odom_sensor) {
-      const CorrelativeResult match = correlative_match_2d(scan, map_raster_, predicted);
+    if (searches_correlatively(wheel_T_odom_sensor)) {
+      const CorrelativeResult match = given_match ? *given_match : correlative_match_2d(scan, *map_raster_, predicted);
       if (match.found) {
         initial = match.T_map_scan;
         step.T_odom_sensor_matched = initial;
         step.match_score = match.score;
       }
     }
-    result = register_d2d(scan_grids, map_grids_, initial, options_.registration, prior_at(initial));
+    result = register_d2d(scan_grids, *map_grids_, initial, options_.registration, prior_at(initial));
     // D2D refines the search's answer within a cell; one that walks off to a pose the raster scores
     // clearly worse has left the right basin (seen on csail: 1 deg from the search, 12-17 deg after
     // D2D), so the search's answer is kept.
     if (step.match_score >= 0 && result.T_target_source.matrix().allFinite() &&
-        correlative_score_2d(scan, map_raster_, result.T_target_source) < step.match_score - options_.d2d_max_score_loss) {
+        correlative_score_2d(scan, *map_raster_, result.T_target_source) < step.match_score - options_.d2d_max_score_loss) {
       result.T_target_source = initial;
       result.message = "D2D left the correlative match (raster score fell by more than d2d_max_score_loss); match kept";
       step.d2d_rejected = true;
@@ -202,12 +232,13 @@ void LidarOdometry::rebuild_local_map() {
   PointCloud map;
   map.frame_id = "odom";
   for (const auto& cloud : local_keyframes_odom_) append(map, cloud);
-  map_grids_.clear();
-  for (const auto& go : grid_options_) map_grids_.emplace_back(map, go);
+  auto grids = std::make_shared<std::vector<NdtGrid>>();
+  for (const auto& go : grid_options_) grids->emplace_back(map, go);
+  map_grids_ = std::move(grids);
   if (options_.correlative_2d && options_.registration.planar) {
     std::vector<const PointCloud*> keyframes;
     for (const auto& cloud : local_keyframes_odom_) keyframes.push_back(&cloud);
-    map_raster_ = LikelihoodGrid2D(map, keyframes, options_.correlative);
+    map_raster_ = std::make_shared<const LikelihoodGrid2D>(map, keyframes, options_.correlative);
   }
 }
 

@@ -174,6 +174,12 @@ struct CorrelativeSearch {
     std::vector<int> cx, cy;
   };
 
+  // A pose earlier answers already hold: no pose within separation of it may be the next answer.
+  struct Excluded {
+    Eigen::Vector2d t = Eigen::Vector2d::Zero();  // m, map frame
+    double yaw = 0.0;                              // rad
+  };
+
   struct Problem {
     const LikelihoodGrid2D& map;
     std::vector<RotatedScan> rotations;
@@ -181,6 +187,8 @@ struct CorrelativeSearch {
     double penalty_per_cell2 = 0.0;  // guess penalty per squared cell of offset
     int steps_xy = 0;
     std::size_t scored = 0;
+    std::vector<Excluded> excluded;
+    double separation_m = 0.0, separation_rad = 0.0;
   };
 
   static Problem make_problem(const std::vector<Eigen::Vector2d>& points, const LikelihoodGrid2D& map,
@@ -189,7 +197,7 @@ struct CorrelativeSearch {
     const double n = static_cast<double>(points.size());
     const double penalty_xy = o.guess_penalty * n / (o.penalty_distance_m * o.penalty_distance_m);
     const double penalty_yaw = o.guess_penalty * n / (o.penalty_yaw_rad * o.penalty_yaw_rad);
-    Problem problem{map, {}, guess_t, penalty_xy * o.cell_m * o.cell_m, translation_steps(o), 0};
+    Problem problem{map, {}, guess_t, penalty_xy * o.cell_m * o.cell_m, translation_steps(o), 0, {}, 0.0, 0.0};
     const int steps_yaw = static_cast<int>(std::floor(o.window_yaw_rad / o.yaw_step_rad));
     problem.rotations.reserve(static_cast<std::size_t>(2 * steps_yaw + 1));
     for (int k = -steps_yaw; k <= steps_yaw; ++k) {
@@ -243,13 +251,20 @@ struct CorrelativeSearch {
     return p.penalty_per_cell2 * (ex * ex + ey * ey);
   }
 
+  static bool is_excluded(const Problem& p, const Eigen::Vector2d& t, double yaw) {
+    for (const Excluded& e : p.excluded) {
+      if ((t - e.t).norm() < p.separation_m && std::abs(yaw - e.yaw) < p.separation_rad) return true;
+    }
+    return false;
+  }
+
   static void consider(Problem& p, const RotatedScan& r, int dx, int dy, Best& best) {
+    const Eigen::Vector2d t = p.guess_t + Eigen::Vector2d(dx, dy) * p.map.options_.cell_m;
+    if (!p.excluded.empty() && is_excluded(p, t, r.yaw)) return;
     ++p.scored;
     const double sum = sum_at(p, r, dx, dy, 0);
     const double value = sum - p.penalty_per_cell2 * (static_cast<double>(dx) * dx + static_cast<double>(dy) * dy) - r.yaw_cost;
-    if (value > best.value) {
-      best = {value, sum, p.guess_t + Eigen::Vector2d(dx, dy) * p.map.options_.cell_m, r.yaw};
-    }
+    if (value > best.value) best = {value, sum, t, r.yaw};
   }
 
   // Every pose of the window.
@@ -307,30 +322,45 @@ struct CorrelativeSearch {
     branch(p, roots, best);
   }
 
-  static CorrelativeResult run(const PointCloud& scan, const LikelihoodGrid2D& map, const Eigen::Isometry3d& guess) {
-    CorrelativeResult result;
-    result.T_map_scan = guess;
+  static std::vector<CorrelativeResult> run(const PointCloud& scan, const LikelihoodGrid2D& map,
+                                            const Eigen::Isometry3d& guess, const CorrelativeCandidateOptions& c) {
     std::vector<Eigen::Vector2d> points;
     for (const auto& p : scan.points) {
       if (p.allFinite()) points.emplace_back(p.x(), p.y());
     }
-    if (points.empty() || map.empty()) return result;
+    if (points.empty() || map.empty()) {
+      CorrelativeResult none;
+      none.T_map_scan = guess;
+      return {none};
+    }
     const Eigen::Vector2d guess_t = guess.translation().head<2>();
     const double guess_yaw = std::atan2(guess.linear()(1, 0), guess.linear()(0, 0));
     Problem problem = make_problem(points, map, guess_t, guess_yaw);
-    Best best;
-    if (map.options_.branch_and_bound) {
-      branch_and_bound(problem, best);
-    } else {
-      exhaustive(problem, best);
+    problem.separation_m = c.min_separation_m;
+    problem.separation_rad = c.min_separation_rad;
+    std::vector<CorrelativeResult> results;
+    for (int k = 0; k < c.count; ++k) {
+      Best best;
+      problem.scored = 0;
+      if (map.options_.branch_and_bound) {
+        branch_and_bound(problem, best);
+      } else {
+        exhaustive(problem, best);
+      }
+      if (!std::isfinite(best.value)) break;  // the window holds no pose outside the answers so far
+      CorrelativeResult result;
+      result.found = true;
+      result.poses_scored = problem.scored;
+      result.score = best.sum / static_cast<double>(points.size());
+      result.objective = best.value / static_cast<double>(points.size());
+      result.T_map_scan = guess;
+      result.T_map_scan.translation().head<2>() = best.t;
+      result.T_map_scan.linear() =
+          Eigen::AngleAxisd(best.yaw - guess_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * guess.linear();
+      results.push_back(result);
+      problem.excluded.push_back({best.t, best.yaw});
     }
-    result.found = true;
-    result.poses_scored = problem.scored;
-    result.score = best.sum / static_cast<double>(points.size());
-    result.T_map_scan.translation().head<2>() = best.t;
-    result.T_map_scan.linear() =
-        Eigen::AngleAxisd(best.yaw - guess_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * guess.linear();
-    return result;
+    return results;
   }
 };
 
@@ -349,7 +379,23 @@ double correlative_score_2d(const PointCloud& scan, const LikelihoodGrid2D& map,
 
 CorrelativeResult correlative_match_2d(const PointCloud& scan, const LikelihoodGrid2D& map,
                                        const Eigen::Isometry3d& guess_T_map_scan) {
-  return CorrelativeSearch::run(scan, map, guess_T_map_scan);
+  return CorrelativeSearch::run(scan, map, guess_T_map_scan, CorrelativeCandidateOptions{}).front();
+}
+
+std::vector<CorrelativeResult> correlative_candidates_2d(const PointCloud& scan, const LikelihoodGrid2D& map,
+                                                         const Eigen::Isometry3d& guess_T_map_scan,
+                                                         const CorrelativeCandidateOptions& candidates) {
+  if (auto e = candidates.Validate()) throw std::invalid_argument("correlative candidates: " + e->field + ": " + e->rule);
+  std::vector<CorrelativeResult> results = CorrelativeSearch::run(scan, map, guess_T_map_scan, candidates);
+  if (!results.front().found) results.clear();
+  return results;
+}
+
+std::optional<OptionError> CorrelativeCandidateOptions::Validate() const {
+  if (count < 1) return OptionError{"count", "must be at least 1"};
+  if (auto e = require_non_negative("min_separation_m", min_separation_m)) return e;
+  if (auto e = require_non_negative("min_separation_rad", min_separation_rad)) return e;
+  return std::nullopt;
 }
 
 }  // namespace semmap

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -90,6 +91,67 @@ TEST(Correlative2D, BranchAndBoundFindsTheExhaustiveOptimum) {
     EXPECT_NEAR(yaw_of(a.T_map_scan), yaw_of(b.T_map_scan), 1e-9) << "trial " << trial;
     EXPECT_LT(b.poses_scored * 20, a.poses_scored) << "trial " << trial;
   }
+}
+
+// Two identical pillars 4 m apart in a corridor: a scan of one of them fits the other as well.
+// The candidates are the best pose, then the best pose outside min_separation of it; both are the
+// exhaustive search's and the first is correlative_match_2d's.
+TEST(Correlative2D, CandidatesShowTheSecondPlaceAScanFits) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  PointCloud map, scan;
+  auto square = [&](PointCloud& cloud, double cx, double cy, int n) {
+    for (int i = 0; i < n; ++i) {
+      const double t = u(rng) * 4.0, side = std::floor(t), f = t - side;
+      const double x = side == 0 ? f : side == 1 ? 1.0 : side == 2 ? 1.0 - f : 0.0;
+      const double y = side == 0 ? 0.0 : side == 1 ? f : side == 2 ? 1.0 : 1.0 - f;
+      cloud.points.emplace_back(static_cast<float>(cx + 0.5 * x), static_cast<float>(cy + 0.5 * y), 0.f);
+    }
+  };
+  square(map, -2.25, -0.25, 200);
+  square(map, 1.75, -0.25, 200);
+  square(scan, -0.25, -0.25, 40);  // the pillar at x = 2 seen from (2, 0): either one fits
+  CorrelativeOptions exhaustive;
+  exhaustive.window_xy_m = 3.0;
+  exhaustive.window_yaw_rad = 0.3;
+  exhaustive.yaw_step_rad = 0.05;
+  exhaustive.guess_penalty = 0.0;
+  CorrelativeOptions bnb = exhaustive;
+  exhaustive.branch_and_bound = false;
+  const LikelihoodGrid2D raster_exhaustive(map, exhaustive), raster_bnb(map, bnb);
+  CorrelativeCandidateOptions two;
+  two.count = 2;
+  two.min_separation_m = 1.0;
+  const Eigen::Isometry3d guess = planar_T(0.2, 0.0, 0.0);  // midway, a little nearer x = 2
+  const auto a = correlative_candidates_2d(scan, raster_exhaustive, guess, two);
+  const auto b = correlative_candidates_2d(scan, raster_bnb, guess, two);
+  ASSERT_EQ(a.size(), 2u);
+  ASSERT_EQ(b.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_NEAR(a[k].objective, b[k].objective, 1e-9) << k;
+    EXPECT_LT((a[k].T_map_scan.translation() - b[k].T_map_scan.translation()).norm(), 1e-9) << k;
+  }
+  std::vector<double> x = {b[0].T_map_scan.translation().x(), b[1].T_map_scan.translation().x()};
+  std::sort(x.begin(), x.end());
+  EXPECT_NEAR(x[0], -2.0, 0.15);
+  EXPECT_NEAR(x[1], 2.0, 0.15);
+  EXPECT_GE(b[0].objective, b[1].objective);
+  EXPECT_GT(b[1].score, 0.8);  // the second place fits as well: the scan is ambiguous
+  const CorrelativeResult single = correlative_match_2d(scan, raster_bnb, guess);
+  EXPECT_LT((single.T_map_scan.translation() - b[0].T_map_scan.translation()).norm(), 1e-9);
+  EXPECT_NEAR(single.objective, b[0].objective, 1e-12);
+
+  CorrelativeCandidateOptions many = two;
+  many.count = 1000;
+  many.min_separation_m = 10.0;  // the whole window is near the first answer: nothing is left
+  many.min_separation_rad = 1.0;
+  EXPECT_EQ(correlative_candidates_2d(scan, raster_bnb, guess, many).size(), 1u);
+  EXPECT_TRUE(correlative_candidates_2d(PointCloud{}, raster_bnb, guess, two).empty());
+  CorrelativeCandidateOptions bad = two;
+  bad.count = 0;
+  ASSERT_TRUE(bad.Validate());
+  EXPECT_EQ(bad.Validate()->field, "count");
+  EXPECT_THROW(correlative_candidates_2d(scan, raster_bnb, guess, bad), std::invalid_argument);
 }
 
 TEST(Correlative2D, EmptyInputsAndBadOptions) {

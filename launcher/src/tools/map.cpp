@@ -87,6 +87,7 @@ int map(const MapArgs& args) {
               odometry_rate, result.graph_ms_total / 1000.0, result.map.size());
   std::printf("wrote trajectory.tum, keyframes.tum, keyframes/, odometry.tum, graph.g2o, map.pcd, map.png to %s\n", args.out_dir.c_str());
   if (options.graph.loop_closure.enabled) std::printf("loop closures: %s\n", result.loop_closure_counts.summary().c_str());
+  if (options.hypotheses.max_hypotheses > 1) std::printf("odometry hypotheses: %s\n", result.hypothesis_counts.summary().c_str());
   if (!result.weakest_matches.empty()) {
     // Where the odometry is most likely wrong: a user looks there first (map.png, trajectory.tum).
     std::printf("scan matching: %zu scans scored below %.1f, %zu D2D refinements dropped; weakest:", result.weak_matches,

@@ -14,7 +14,10 @@ namespace semmap::mapping {
 
 inline void read_mapping_params(const std::string& path, MappingOptions& options) {
   const config::Node root = config::Node::load_file(path);
-  if (auto odometry = root.optional_child("odometry")) odometry::read_odometry_options(*odometry, options.odometry);
+  if (auto odometry = root.optional_child("odometry")) {
+    odometry::read_hypothesis_options(*odometry, options.hypotheses);
+    odometry::read_odometry_options(*odometry, options.odometry);
+  }
   if (auto graph = root.optional_child("pose_graph")) pose_graph::read_keyframe_graph_options(*graph, options.graph);
   options.map_voxel_m = root.optional("map_voxel_m", options.map_voxel_m);
   root.check(require_non_negative("map_voxel_m", options.map_voxel_m));

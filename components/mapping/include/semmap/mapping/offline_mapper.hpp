@@ -11,12 +11,14 @@
 #include "semmap/core/pose.hpp"
 #include "semmap/mapping/scan_sources.hpp"
 #include "semmap/odometry/lidar_odometry.hpp"
+#include "semmap/odometry/multi_hypothesis_odometry.hpp"
 #include "semmap/pose_graph/keyframe_graph.hpp"
 
 namespace semmap::mapping {
 
 struct MappingOptions {
   odometry::LidarOdometryOptions odometry;
+  odometry::MultiHypothesisOptions hypotheses;  // max_hypotheses 1: the greedy odometry
   pose_graph::KeyframeGraphOptions graph;
   double map_voxel_m = 0.1;  // m, the map cloud's voxel filter (0: every keyframe point)
   std::optional<OptionError> Validate() const;
@@ -50,6 +52,7 @@ struct MappingResult {
   std::vector<std::pair<std::size_t, double>> weakest_matches;
   std::size_t weak_matches = 0;
   std::size_t d2d_rejected = 0;
+  odometry::MultiHypothesisCounts hypothesis_counts;  // branches, steps decided by lag, overturned
   double odometry_ms_total = 0.0;
   double graph_ms_total = 0.0;
 };
@@ -59,8 +62,8 @@ class OfflineMapper {
   // Throws std::invalid_argument naming the field when options.Validate() fails.
   explicit OfflineMapper(const MappingOptions& options);
   void add(const ScanInput& input);
-  // Final poses, graph and map cloud.
-  MappingResult finish() const;
+  // Final poses, graph and map cloud (the odometry's undecided steps are decided first).
+  MappingResult finish();
 
  private:
   struct ScanRecord {
@@ -70,8 +73,10 @@ class OfflineMapper {
     Eigen::Isometry3d T_keyframe_sensor = Eigen::Isometry3d::Identity();
     Eigen::Isometry3d T_odom_sensor = Eigen::Isometry3d::Identity();
   };
+  void add_decided(const odometry::DecidedStep& decided);
+
   MappingOptions options_;
-  odometry::LidarOdometry odometry_;
+  odometry::MultiHypothesisOdometry odometry_;
   pose_graph::KeyframeGraph graph_;
   std::vector<ScanRecord> scans_;
   std::vector<pose_graph::LoopClosureAttempt> attempts_;

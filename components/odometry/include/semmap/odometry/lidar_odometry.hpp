@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -104,18 +105,32 @@ class LidarOdometry {
   OdometryStep process(const PointCloud& scan_sensor,
                        const std::optional<Eigen::Isometry3d>& wheel_T_odom_sensor = std::nullopt);
 
+  // For several hypotheses (multi_hypothesis_odometry.hpp): the correlative search's answers for
+  // the next scan around this odometry's prediction (empty where process() would not search: no
+  // correlative_2d, not planar, first scan, no point), and process() from one of them instead of
+  // the search's best. A copy of the object is a branch: the local map is shared until one of the
+  // copies adds a keyframe.
+  std::vector<CorrelativeResult> candidates(const PointCloud& scan_sensor, const CorrelativeCandidateOptions& candidates) const;
+  OdometryStep process_from(const PointCloud& scan_sensor, const CorrelativeResult& match);
+
   const LidarOdometryOptions& options() const { return options_; }
   std::size_t keyframe_count() const { return next_keyframe_id_; }
 
  private:
+  OdometryStep process_impl(const PointCloud& scan_sensor, const std::optional<Eigen::Isometry3d>& wheel_T_odom_sensor,
+                            const CorrelativeResult* given_match);
+  PointCloud filtered(const PointCloud& scan_sensor) const;
+  Eigen::Isometry3d prediction(const std::optional<Eigen::Isometry3d>& wheel_T_odom_sensor) const;
+  bool searches_correlatively(const std::optional<Eigen::Isometry3d>& wheel_T_odom_sensor) const;
   void add_keyframe(const PointCloud& scan, std::int64_t stamp_ns, OdometryStep& step);
   void rebuild_local_map();
 
   LidarOdometryOptions options_;
   std::vector<NdtGridOptions> grid_options_;
   std::deque<PointCloud> local_keyframes_odom_;  // the local map's keyframes, odometry frame
-  std::vector<NdtGrid> map_grids_;               // one per resolution
-  LikelihoodGrid2D map_raster_;                  // correlative_2d only
+  // Shared between copies (branches) and replaced, never changed, when the local map is rebuilt.
+  std::shared_ptr<const std::vector<NdtGrid>> map_grids_;  // one per resolution
+  std::shared_ptr<const LikelihoodGrid2D> map_raster_;     // correlative_2d only
   std::optional<Eigen::Isometry3d> T_odom_last_;      // previous scan
   std::optional<Eigen::Isometry3d> T_odom_before_;    // the one before (constant velocity)
   std::optional<Eigen::Isometry3d> wheel_last_;       // wheel pose at the previous scan

@@ -4,6 +4,7 @@
 
 #include "semmap/core/config.hpp"
 #include "semmap/odometry/lidar_odometry.hpp"
+#include "semmap/odometry/multi_hypothesis_odometry.hpp"
 
 namespace semmap::odometry {
 
@@ -41,6 +42,18 @@ inline void read_odometry_options(const config::Node& params, LidarOdometryOptio
   if (error && error->field == "correlative.penalty_distance_m") error->field = "correlative_penalty_distance_m";
   if (error && error->field == "correlative.penalty_yaw_rad") error->field = "correlative_penalty_deg";
   if (error && (error->field == "resolutions_3d_m" || error->field == "registration.resolutions_m")) error->field = "resolutions_m";
+  params.check(error);
+}
+
+// The offline mapper's hypotheses (`semmap map --params`, `odometry:` section; the odometry
+// component runs one hypothesis).
+inline void read_hypothesis_options(const config::Node& params, MultiHypothesisOptions& o) {
+  o.max_hypotheses = params.optional("max_hypotheses", o.max_hypotheses);
+  o.branch_margin = params.optional("hypothesis_branch_margin", o.branch_margin);
+  o.prune_margin = params.optional("hypothesis_prune_margin", o.prune_margin);
+  o.decision_lag_scans = params.optional("hypothesis_decision_lag_scans", o.decision_lag_scans);
+  auto error = o.Validate();
+  if (error && error->field != "max_hypotheses") error->field = "hypothesis_" + error->field;
   params.check(error);
 }
 

@@ -11,6 +11,7 @@
 // reference the tests compare against) at a fraction of the cost, which is what lets the window be
 // wide enough for logs that keep a scan per metre and turn 80 degrees between two scans.
 
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -75,6 +76,7 @@ class LikelihoodGrid2D {
 struct CorrelativeResult {
   Eigen::Isometry3d T_map_scan = Eigen::Isometry3d::Identity();
   double score = 0.0;  // mean likelihood per point at the best pose, in [0, 1]
+  double objective = 0.0;  // score less the guess penalty per point: what the search maximised
   bool found = false;  // false: no point or an empty map
   std::size_t poses_scored = 0;  // full scores computed (the exhaustive search scores every pose)
 };
@@ -86,5 +88,22 @@ double correlative_score_2d(const PointCloud& scan, const LikelihoodGrid2D& map,
 // Best pose of `scan` (sensor frame) in the map raster within the window around the guess.
 CorrelativeResult correlative_match_2d(const PointCloud& scan, const LikelihoodGrid2D& map,
                                        const Eigen::Isometry3d& guess_T_map_scan);
+
+// Several answers: the best pose, then the best pose at least min_separation away (translation or
+// yaw) from the answers before it, and so on, each as exact as the single search. An ambiguous
+// scan (a corridor whose doors repeat, a junction turned by 90 deg) shows as a second answer that
+// scores nearly as well as the first.
+struct CorrelativeCandidateOptions {
+  int count = 1;
+  double min_separation_m = 1.0;                  // m
+  double min_separation_rad = 15.0 * M_PI / 180;  // rad
+  std::optional<OptionError> Validate() const;
+};
+
+// Best first; fewer than count when the window has no pose left; empty for no point or an empty map.
+// Throws std::invalid_argument when candidates.Validate() fails.
+std::vector<CorrelativeResult> correlative_candidates_2d(const PointCloud& scan, const LikelihoodGrid2D& map,
+                                                         const Eigen::Isometry3d& guess_T_map_scan,
+                                                         const CorrelativeCandidateOptions& candidates);
 
 }  // namespace semmap
