@@ -37,7 +37,9 @@ std::string MultiHypothesisCounts::summary() const {
 }
 
 MultiHypothesisOdometry::MultiHypothesisOdometry(const LidarOdometryOptions& odometry, const MultiHypothesisOptions& options)
-    : options_(options), branches_{Branch{LidarOdometry(validated(odometry, options)), 0.0, {}}} {}
+    : options_(options), branches_{Branch{LidarOdometry(validated(odometry, options)), 0.0, {}}} {
+  options_.candidates.max_objective_gap = options_.branch_margin;  // no other answer could branch
+}
 
 std::size_t MultiHypothesisOdometry::keyframe_count() const { return branches_.front().odometry.keyframe_count(); }
 

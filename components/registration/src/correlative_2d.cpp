@@ -165,6 +165,7 @@ struct CorrelativeSearch {
     double sum = 0.0;
     Eigen::Vector2d t = Eigen::Vector2d::Zero();  // m, map frame
     double yaw = 0.0;                              // rad
+    bool found = false;                            // a pose beat the initial value
   };
 
   // The scan's points in raster cells at one yaw, before the translation offset.
@@ -264,7 +265,7 @@ struct CorrelativeSearch {
     ++p.scored;
     const double sum = sum_at(p, r, dx, dy, 0);
     const double value = sum - p.penalty_per_cell2 * (static_cast<double>(dx) * dx + static_cast<double>(dy) * dy) - r.yaw_cost;
-    if (value > best.value) best = {value, sum, t, r.yaw};
+    if (value > best.value) best = {value, sum, t, r.yaw, true};
   }
 
   // Every pose of the window.
@@ -341,13 +342,15 @@ struct CorrelativeSearch {
     std::vector<CorrelativeResult> results;
     for (int k = 0; k < c.count; ++k) {
       Best best;
+      // Later answers are wanted only within max_objective_gap of the first: a bound to prune with.
+      if (k > 0) best.value = (results.front().objective - c.max_objective_gap) * static_cast<double>(points.size());
       problem.scored = 0;
       if (map.options_.branch_and_bound) {
         branch_and_bound(problem, best);
       } else {
         exhaustive(problem, best);
       }
-      if (!std::isfinite(best.value)) break;  // the window holds no pose outside the answers so far
+      if (!best.found) break;  // no pose left outside the answers so far (within the gap)
       CorrelativeResult result;
       result.found = true;
       result.poses_scored = problem.scored;
@@ -395,6 +398,7 @@ std::optional<OptionError> CorrelativeCandidateOptions::Validate() const {
   if (count < 1) return OptionError{"count", "must be at least 1"};
   if (auto e = require_non_negative("min_separation_m", min_separation_m)) return e;
   if (auto e = require_non_negative("min_separation_rad", min_separation_rad)) return e;
+  if (!(max_objective_gap >= 0)) return OptionError{"max_objective_gap", "must be >= 0 (or infinity)"};
   return std::nullopt;
 }
 

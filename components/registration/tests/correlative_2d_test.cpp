@@ -141,6 +141,17 @@ TEST(Correlative2D, CandidatesShowTheSecondPlaceAScanFits) {
   EXPECT_LT((single.T_map_scan.translation() - b[0].T_map_scan.translation()).norm(), 1e-9);
   EXPECT_NEAR(single.objective, b[0].objective, 1e-12);
 
+  // A gap bound prunes the later searches and changes no answer within it.
+  ASSERT_GT(b[0].objective, b[1].objective);
+  CorrelativeCandidateOptions within = two;
+  within.max_objective_gap = b[0].objective - b[1].objective + 1e-9;
+  const auto c = correlative_candidates_2d(scan, raster_bnb, guess, within);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_LT((c[1].T_map_scan.translation() - b[1].T_map_scan.translation()).norm(), 1e-9);
+  EXPECT_LT(c[1].poses_scored, b[1].poses_scored);
+  within.max_objective_gap = b[0].objective - b[1].objective - 1e-9;
+  EXPECT_EQ(correlative_candidates_2d(scan, raster_bnb, guess, within).size(), 1u);
+
   CorrelativeCandidateOptions many = two;
   many.count = 1000;
   many.min_separation_m = 10.0;  // the whole window is near the first answer: nothing is left

@@ -12,6 +12,7 @@
 // wide enough for logs that keep a scan per metre and turn 80 degrees between two scans.
 
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -97,10 +98,14 @@ struct CorrelativeCandidateOptions {
   int count = 1;
   double min_separation_m = 1.0;                  // m
   double min_separation_rad = 15.0 * M_PI / 180;  // rad
+  // Only answers whose objective is within this of the first (per point): the search prunes by it,
+  // so an unambiguous scan costs little more than one search.
+  double max_objective_gap = std::numeric_limits<double>::infinity();
   std::optional<OptionError> Validate() const;
 };
 
-// Best first; fewer than count when the window has no pose left; empty for no point or an empty map.
+// Best first; fewer than count when the window has no pose left (within the gap); empty for no
+// point or an empty map.
 // Throws std::invalid_argument when candidates.Validate() fails.
 std::vector<CorrelativeResult> correlative_candidates_2d(const PointCloud& scan, const LikelihoodGrid2D& map,
                                                          const Eigen::Isometry3d& guess_T_map_scan,
