@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "semmap/pose_graph/keyframe_graph.hpp"
+#include "semmap/pose_graph/keyframe_graph_params.hpp"
 
 namespace semmap::pose_graph {
 namespace {
@@ -75,14 +77,14 @@ std::vector<Segment> room() {
   return walls;
 }
 
-PointCloud scan_from(const Eigen::Isometry3d& T_world_sensor, const std::vector<Segment>& walls) {
+PointCloud scan_from(const Eigen::Isometry3d& T_world_sensor, const std::vector<Segment>& walls, double max_range_m = 8.0) {
   PointCloud cloud;
   const Eigen::Vector2d origin = T_world_sensor.translation().head<2>();
   const double yaw = std::atan2(T_world_sensor.linear()(1, 0), T_world_sensor.linear()(0, 0));
   for (int beam = 0; beam < 360; ++beam) {
     const double angle = beam * M_PI / 180.0;
     const Eigen::Vector2d d(std::cos(yaw + angle), std::sin(yaw + angle));
-    double range = 8.0;
+    double range = max_range_m;
     for (const Segment& w : walls) {
       const Eigen::Vector2d e = w.b - w.a;
       const double denominator = d.x() * e.y() - d.y() * e.x();
@@ -92,7 +94,7 @@ PointCloud scan_from(const Eigen::Isometry3d& T_world_sensor, const std::vector<
       const double u = (q.x() * d.y() - q.y() * d.x()) / denominator;
       if (t > 0.05 && u >= 0 && u <= 1) range = std::min(range, t);
     }
-    if (range < 8.0) cloud.points.emplace_back(static_cast<float>(range * std::cos(angle)), static_cast<float>(range * std::sin(angle)), 0.f);
+    if (range < max_range_m) cloud.points.emplace_back(static_cast<float>(range * std::cos(angle)), static_cast<float>(range * std::sin(angle)), 0.f);
   }
   return cloud;
 }
@@ -245,6 +247,196 @@ TEST(KeyframeGraph, AWrongLoopThatPassesEveryCheckIsDisabledByTheOptimiser) {
   EXPECT_GT(bent.twin_error_m, run.twin_error_m);
 }
 
+// A corridor 2 m wide around a 20 x 12 m block, with boxes along its walls so that places differ,
+// driven once round and 11 m again, keyframes every metre. The odometry turns 25 deg too far at
+// keyframe 11: back at the start the estimate is ~4 m and 25 deg off the keyframes of the first
+// metres, beyond the local search (3 m, 20 deg).
+std::vector<Segment> corridor_loop() {
+  std::vector<Segment> walls;
+  const auto box = [&](double x0, double y0, double w, double h) {
+    const double x1 = x0 + w, y1 = y0 + h;
+    walls.push_back({{x0, y0}, {x1, y0}});
+    walls.push_back({{x1, y0}, {x1, y1}});
+    walls.push_back({{x1, y1}, {x0, y1}});
+    walls.push_back({{x0, y1}, {x0, y0}});
+  };
+  box(0, 0, 24, 16);  // outer wall
+  box(2, 2, 20, 12);  // the block the corridor goes round
+  for (const auto& [x, y, w, h] : std::vector<std::array<double, 4>>{
+           {4, 0, 0.6, 0.4}, {9.5, 1.6, 0.8, 0.4}, {15, 0, 0.3, 0.7}, {19.2, 1.7, 0.5, 0.3}, {23.5, 4, 0.5, 0.8},
+           {22, 8.2, 0.4, 0.5}, {23.4, 11.5, 0.6, 0.3}, {18, 15.5, 1.0, 0.5}, {13, 14, 0.5, 0.4}, {7.5, 15.6, 0.4, 0.4},
+           {4, 14, 0.8, 0.3}, {0, 11, 0.5, 0.6}, {1.6, 7, 0.4, 0.9}, {0, 3.5, 0.3, 0.4}, {6.5, 0, 0.4, 0.3}}) {
+    box(x, y, w, h);
+  }
+  return walls;
+}
+
+std::vector<Eigen::Isometry3d> corridor_route() {
+  const Eigen::Vector2d corners[5] = {{1, 1}, {23, 1}, {23, 15}, {1, 15}, {1, 1}};
+  std::vector<Eigen::Isometry3d> route;
+  for (int side = 0; side < 5; ++side) {
+    const Eigen::Vector2d a = corners[side % 4], b = corners[(side + 1) % 4];
+    const double yaw = std::atan2(b.y() - a.y(), b.x() - a.x());
+    const int steps = static_cast<int>(std::round((b - a).norm()));
+    for (int s = 0; s < steps; ++s) {
+      const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(s) / steps);
+      route.push_back(planar_pose(p.x(), p.y(), yaw));
+    }
+  }
+  route.resize(83);  // the lap (72 keyframes) and 11 m of the first side again
+  return route;
+}
+
+struct CorridorRun {
+  std::vector<Eigen::Isometry3d> truth;
+  // The revisit's keyframes relative to the first side's (k - 72 -> k), against the truth: how
+  // well the loop is closed.
+  double revisit_error_m = 0.0, revisit_error_deg = 0.0;
+};
+
+// `wrong_turn_rad` is added to the odometry step into keyframe 11.
+CorridorRun run_corridor(KeyframeGraph& graph, double wrong_turn_rad) {
+  CorridorRun run;
+  run.truth = corridor_route();
+  const auto walls = corridor_loop();
+  Eigen::Isometry3d T_odom = run.truth[0];
+  for (std::size_t k = 0; k < run.truth.size(); ++k) {
+    if (k > 0) T_odom = T_odom * run.truth[k - 1].inverse() * run.truth[k] * planar_pose(0, 0, k == 11 ? wrong_turn_rad : 0.0);
+    Keyframe keyframe;
+    keyframe.id = k;
+    keyframe.T_odom_sensor = T_odom;
+    keyframe.covariance_from_previous = Covariance6::Identity() * 1e-4;
+    keyframe.cloud = scan_from(run.truth[k], walls);
+    graph.add(std::move(keyframe));
+  }
+  for (std::size_t k = 73; k < run.truth.size(); ++k) {
+    const auto& nodes = graph.nodes();
+    const Eigen::Isometry3d estimate = nodes[k - 72].T_map_sensor.inverse() * nodes[k].T_map_sensor;
+    const Eigen::Isometry3d e = (run.truth[k - 72].inverse() * run.truth[k]).inverse() * estimate;
+    run.revisit_error_m = std::max(run.revisit_error_m, e.translation().norm());
+    run.revisit_error_deg = std::max(run.revisit_error_deg, Eigen::AngleAxisd(e.linear()).angle() * 180 / M_PI);
+  }
+  return run;
+}
+
+TEST(KeyframeGraph, TheGlobalSearchClosesALoopAfterAWrongTurnOfTheOdometry) {
+  KeyframeGraphOptions options = laser_options();
+  options.loop_closure.global_search = false;
+  KeyframeGraph local_only(options);
+  const CorridorRun before = run_corridor(local_only, 25.0 * M_PI / 180.0);
+  std::printf("local search only: revisit %.2f m %.1f deg off; %s\n", before.revisit_error_m, before.revisit_error_deg,
+              local_only.loop_closure_counts().summary().c_str());
+  EXPECT_GT(before.revisit_error_m, 3.0);  // the drift the global search has to undo
+  EXPECT_GT(before.revisit_error_deg, 20.0);
+  EXPECT_EQ(local_only.loop_closure_counts().global.candidates, 0u);
+
+  KeyframeGraph graph(laser_options());
+  const CorridorRun after = run_corridor(graph, 25.0 * M_PI / 180.0);
+  const LoopClosureCounts& c = graph.loop_closure_counts();
+  std::printf("with the global search: revisit %.2f m %.1f deg off; %s\n", after.revisit_error_m, after.revisit_error_deg,
+              c.summary().c_str());
+  EXPECT_LT(after.revisit_error_m, 0.3);
+  EXPECT_LT(after.revisit_error_deg, 2.0);
+  EXPECT_GE(c.global.accepted, 2u);  // a loop and its consistent partner at least
+  EXPECT_EQ(c.global.disabled_by_optimizer, 0u);  // full weight on entry: the large correction stays applied
+  EXPECT_EQ(c.candidates, c.accepted + c.rejected_by_check() + c.pending);
+  std::size_t global_loops = 0;
+  for (const auto& e : graph.edges()) {
+    if (!e.loop_closure || !e.global_search) continue;
+    ++global_loops;
+    // Right loops: the old keyframe is where the truth says, relative to the new one.
+    const Eigen::Isometry3d truth = after.truth[e.from].inverse() * after.truth[e.to];
+    EXPECT_LT((truth.inverse() * e.T_from_to).translation().norm(), 0.2) << e.from << " -> " << e.to;
+  }
+  EXPECT_EQ(global_loops, c.global.accepted);
+}
+
+// A straight corridor whose doors repeat every 3 m, seen by a laser of 2.5 m range: each scan sees
+// one period, so a place and its twin 3 m along look the same. Driven east from x = 0 to 20 m,
+// turned round, and back west to x = 4 m, keyframes every 0.5 m. On the way back the odometry
+// takes one step of 3.75 m for 0.5 m (a corridor longer than the laser's range), so from x = 14 m
+// on its estimate sits 3.25 m west of the truth, 0.25 m from a twin of the truth.
+std::vector<Segment> twin_corridor() {
+  std::vector<Segment> walls = {{{-2, -1}, {-2, 1}}, {{26, -1}, {26, 1}}};
+  double x = -2;
+  for (int k = 0; k <= 9; ++k) {
+    const double door = 3.0 * k;  // a door 0.8 m wide on the north side, one 0.5 m wide 1.5 m on to the south
+    walls.push_back({{x, 1}, {door, 1}});
+    walls.push_back({{door, 1}, {door, 1.5}});
+    walls.push_back({{door, 1.5}, {door + 0.8, 1.5}});
+    walls.push_back({{door + 0.8, 1.5}, {door + 0.8, 1}});
+    x = door + 0.8;
+  }
+  walls.push_back({{x, 1}, {26, 1}});
+  x = -2;
+  for (int k = 0; k <= 9; ++k) {
+    const double door = 3.0 * k + 1.5;
+    walls.push_back({{x, -1}, {door, -1}});
+    walls.push_back({{door, -1}, {door, -1.5}});
+    walls.push_back({{door, -1.5}, {door + 0.5, -1.5}});
+    walls.push_back({{door + 0.5, -1.5}, {door + 0.5, -1}});
+    x = door + 0.5;
+  }
+  walls.push_back({{x, -1}, {26, -1}});
+  return walls;
+}
+
+struct TwinRun {
+  std::size_t wrong_loops = 0;  // loop edges more than 1 m off the truth
+  std::size_t right_loops = 0;
+};
+
+TwinRun run_twin_corridor(KeyframeGraph& graph) {
+  std::vector<Eigen::Isometry3d> truth;
+  for (int s = 0; s <= 40; ++s) truth.push_back(planar_pose(0.5 * s, 0, 0));
+  for (int t = 1; t <= 6; ++t) truth.push_back(planar_pose(20, 0, t * M_PI / 6));  // turning round, 30 deg a keyframe
+  for (int s = 1; s <= 32; ++s) truth.push_back(planar_pose(20 - 0.5 * s, 0, M_PI));
+  const auto walls = twin_corridor();
+  Eigen::Isometry3d T_odom = truth[0];
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    if (k > 0) {
+      Eigen::Isometry3d step = truth[k - 1].inverse() * truth[k];
+      if (std::abs(truth[k].translation().x() - 14.0) < 1e-9 && k > 41) step.translation().x() = 3.75;  // heading west
+      T_odom = T_odom * step;
+    }
+    Keyframe keyframe;
+    keyframe.id = k;
+    keyframe.T_odom_sensor = T_odom;
+    keyframe.covariance_from_previous = Covariance6::Identity() * 1e-4;
+    keyframe.cloud = scan_from(truth[k], walls, 2.5);
+    graph.add(std::move(keyframe));
+  }
+  TwinRun run;
+  for (const auto& e : graph.edges()) {
+    if (!e.loop_closure) continue;
+    const double error_m = ((truth[e.from].inverse() * truth[e.to]).inverse() * e.T_from_to).translation().norm();
+    (error_m > 1.0 ? run.wrong_loops : run.right_loops)++;
+  }
+  return run;
+}
+
+TEST(KeyframeGraph, AMatchOntoATwinOfTheCorridorIsRejectedAsAmbiguous) {
+  KeyframeGraphOptions options = laser_options();
+  options.loop_closure.search_radius_m = 0.01;  // no old keyframe this close: the global search alone
+  options.loop_closure.drift_fraction = 0.25;   // a reach of ~5 m, so that the window holds both twins
+  options.loop_closure.submap_keyframes = 10;   // and the submap too
+  KeyframeGraph graph(options);
+  const TwinRun run = run_twin_corridor(graph);
+  const LoopClosureCounts& c = graph.loop_closure_counts();
+  std::printf("twin corridor: %zu wrong, %zu right loops; %s\n", run.wrong_loops, run.right_loops, c.summary().c_str());
+  EXPECT_EQ(run.wrong_loops, 0u);
+  EXPECT_GE(c.global.rejected_ambiguous, 5u);
+
+  // Without the margin over the best pose elsewhere, the twin's matches enter the graph (in
+  // consistent pairs: both slid by the same 3 m).
+  options.loop_closure.global_min_margin = 0.0;
+  KeyframeGraph unchecked(options);
+  const TwinRun aliased = run_twin_corridor(unchecked);
+  std::printf("no margin: %zu wrong, %zu right loops; %s\n", aliased.wrong_loops, aliased.right_loops,
+              unchecked.loop_closure_counts().summary().c_str());
+  EXPECT_GE(aliased.wrong_loops, 2u);
+}
+
 TEST(KeyframeGraph, LoopOptionsAreValidated) {
   KeyframeGraphOptions o;
   o.loop_closure.consistency_window = 0;
@@ -255,6 +447,43 @@ TEST(KeyframeGraph, LoopOptionsAreValidated) {
   ASSERT_TRUE(o.Validate());
   EXPECT_EQ(o.Validate()->field, "loop_closure.dcs_phi");
   EXPECT_THROW(KeyframeGraph{o}, std::invalid_argument);
+  o = {};
+  o.loop_closure.drift_fraction = -0.01;
+  ASSERT_TRUE(o.Validate());
+  EXPECT_EQ(o.Validate()->field, "loop_closure.drift_fraction");
+  o = {};
+  o.loop_closure.max_drift_reach_m = 45.0;  // with the 7 m radius beyond the correlative window's 50 m
+  ASSERT_TRUE(o.Validate());
+  EXPECT_EQ(o.Validate()->field, "loop_closure.max_drift_reach_m");
+  o.loop_closure.global_search = false;
+  EXPECT_FALSE(o.Validate());
+  o = {};
+  o.loop_closure.global_correlative.yaw_step_rad = 0;
+  ASSERT_TRUE(o.Validate());
+  EXPECT_EQ(o.Validate()->field, "loop_closure.global_correlative.yaw_step_rad");
+}
+
+TEST(KeyframeGraph, GlobalSearchKeysAreReadStrictlyAndAnErrorNamesTheKey) {
+  KeyframeGraphOptions o;
+  read_keyframe_graph_options(config::Node::from_string("{drift_fraction: 0.1, max_drift_reach_m: 30, global_min_score: 0.7, "
+                                                        "global_min_margin: 0.2, global_cell_m: 0.1, global_search_every: 2}",
+                                                        "params"),
+                              o);
+  EXPECT_DOUBLE_EQ(o.loop_closure.drift_fraction, 0.1);
+  EXPECT_DOUBLE_EQ(o.loop_closure.max_drift_reach_m, 30.0);
+  EXPECT_DOUBLE_EQ(o.loop_closure.global_min_score, 0.7);
+  EXPECT_DOUBLE_EQ(o.loop_closure.global_min_margin, 0.2);
+  EXPECT_DOUBLE_EQ(o.loop_closure.global_correlative.cell_m, 0.1);
+  EXPECT_EQ(o.loop_closure.global_search_every, 2);
+  for (const std::string key : {"global_min_margin: -1", "global_cell_m: 0", "submap_keyframes: -1"}) {
+    KeyframeGraphOptions bad;
+    try {
+      read_keyframe_graph_options(config::Node::from_string("{" + key + "}", "params"), bad);
+      ADD_FAILURE() << key << " was accepted";
+    } catch (const config::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key.substr(0, key.find(':'))), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -12,6 +12,12 @@
 //   loop_1 * odometry * loop_2^-1 * odometry within consistency_sigma of the cycle's covariance
 //   (pairwise consistency, as in PCM, Mangelson et al. ICRA 2018). Until then it waits; one that
 //   finds no partner within the window is rejected.
+// Global search (planar graphs): a new keyframe that no candidate above connected is also matched
+// against the submap around an old keyframe within search_radius_m + drift_fraction x (path along
+// the graph between them), capped, by the exact correlative search over that window and every yaw;
+// the match enters when it scores high, clearly beats every pose more than ambiguity_exclusion_m
+// away, survives D2D's refinement and has a consistent partner, and it keeps its full weight
+// through the optimisation that applies it.
 // When a loop closure is accepted, the whole graph is re-optimised with Ceres from the current
 // estimates. Dynamic covariance scaling (Agarwal et al. ICRA 2013) by iterative reweighting: each
 // loop edge's information is scaled by s^2, s = min(1, 2 phi / (phi + chi2)) at the last optimum,
@@ -28,6 +34,7 @@
 #include "semmap/core/keyframe.hpp"
 #include "semmap/core/options.hpp"
 #include "semmap/pose_graph/pose_graph_optimizer.hpp"
+#include "semmap/registration/correlative_2d.hpp"
 #include "semmap/registration/d2d_registration.hpp"
 
 namespace semmap::pose_graph {
@@ -71,6 +78,10 @@ struct LoopClosureOptions {
   // The cycle's Mahalanobis distance may be at most the chi2 quantile of this many normal sigmas
   // (Wilson-Hilferty; over x, y, yaw for planar graphs, 6 dof otherwise).
   double consistency_sigma = 3.0;
+  // Keyframes: the new ends of two partners are at least this far apart. Neighbouring keyframes see
+  // nearly the same, so their registrations fail alike and agree: on freiburg-079 six wrong global
+  // loops entered in pairs of consecutive keyframes with 1, none with 2 (intel 0.082 -> 0.082 m).
+  int consistency_min_gap = 2;
 
   // Dynamic covariance scaling of loop edges (false: a Huber loss instead, optimizer.huber_delta).
   bool dcs = true;
@@ -80,6 +91,48 @@ struct LoopClosureOptions {
   // An edge whose scale is below this counts as disabled by the optimiser (it stays in the graph
   // with its scale; its information is ~1 % of the measured one at 0.1).
   double dcs_disabled_scale = 0.1;
+
+  // Global search (planar graphs only). Odometry that took a wrong step leaves the estimate metres
+  // and tens of degrees off at a revisit, outside search_radius_m and max_correction_m. So a new
+  // keyframe that no local candidate connected is also matched against submaps of old keyframes
+  // within search_radius_m + drift_fraction x (path along the graph between the two), the drift
+  // part capped at max_drift_reach_m, by the exact correlative search over a window that wide and
+  // every yaw, then refined with D2D. A match enters only when it scores at least
+  // global_min_score, beats the best pose more than ambiguity_exclusion_m away from it by
+  // global_min_margin, and agrees with another loop (pairwise consistency, always on for these).
+  bool global_search = true;
+  double drift_fraction = 0.05;      // m of reach per m of path along the graph
+  double max_drift_reach_m = 20.0;   // m, cap on the drift part of the reach
+  int global_max_candidates = 1;     // submaps searched per new keyframe
+  int global_search_every = 1;       // keyframes: searched on every n-th new keyframe only
+  int submap_keyframes = 5;          // old keyframes on each side of the candidate in its submap
+  double global_min_score = 0.6;     // mean raster value per point of the match
+  // Over the best pose outside the match's neighbourhood: a pose at least ambiguity_exclusion_m
+  // away or turned by at least ambiguity_exclusion_rad (correlative_candidates_2d's separation).
+  double global_min_margin = 0.1;
+  double ambiguity_exclusion_m = 1.5;    // m
+  double ambiguity_exclusion_rad = 0.5;  // rad (~30 deg)
+  // NDT levels of D2D's refinement of the match against the submap (otherwise as `registration`):
+  // from within a cell and a yaw step of the right pose the coarse levels only lead it away
+  // (intel 0.081 -> 0.076 m ATE with these, freiburg-079 0.080 m either way).
+  std::vector<double> global_resolutions_m = {1.0, 0.5};
+  // D2D may move the match by at most this much; farther, it slid off the match.
+  double global_max_refinement_m = 0.5;
+  double global_max_refinement_rad = 0.1;
+  // The global search's loops keep scale 1 through the optimisation rounds of the update that adds
+  // them (dynamic covariance scaling re-weights them from the next update on).
+  bool global_full_weight_on_entry = true;
+  double global_scan_voxel_m = 0.2;  // m, the new keyframe's cloud is voxel-filtered for the search
+  CorrelativeOptions global_correlative = [] {
+    CorrelativeOptions c;
+    c.cell_m = 0.2;
+    c.sigma_m = 0.2;
+    c.yaw_step_rad = 0.035;  // 2 deg
+    c.window_yaw_rad = M_PI;  // a wrong turn of the odometry can leave any heading
+    c.guess_penalty = 0.0;    // the window is the drift the odometry may have: no pose in it is preferred
+    c.free_space_penalty = 0.5;  // as the odometry's: a wall where the submap saw floor counts against
+    return c;
+  }();
 
   std::optional<OptionError> Validate() const;
 };
@@ -113,7 +166,26 @@ struct LoopClosureAttempt {
   // The consistency check's cycle Mahalanobis distance to the best partner (0 when not checked,
   // infinity when no partner was found).
   double consistency_mahalanobis = 0.0;
+  // The global search: its reach (= the window's half-width), the match's correlative score and the
+  // best score more than ambiguity_exclusion_m away from the match (0 when not searched).
+  bool global_search = false;
+  double reach_m = 0.0;
+  double match_score = 0.0;
+  double runner_up_score = 0.0;
   std::string reason;  // why it was rejected, or "accepted"
+};
+
+// The global search's share of LoopClosureCounts.
+struct GlobalSearchCounts {
+  std::size_t candidates = 0;  // submaps searched
+  std::size_t accepted = 0;
+  std::size_t rejected_score = 0;
+  std::size_t rejected_ambiguous = 0;
+  std::size_t rejected_refinement = 0;  // D2D did not converge or slid off the match
+  std::size_t rejected_overlap = 0;
+  std::size_t rejected_inconsistent = 0;
+  std::size_t pending = 0;
+  std::size_t disabled_by_optimizer = 0;
 };
 
 // Loop-closure outcomes since the graph was made. accepted counts edges that entered the graph,
@@ -125,13 +197,18 @@ struct LoopClosureCounts {
   std::size_t rejected_correction = 0;
   std::size_t rejected_overlap = 0;
   std::size_t rejected_inconsistent = 0;  // no consistent partner within consistency_window
+  std::size_t rejected_score = 0;         // global search: the match scored below global_min_score
+  std::size_t rejected_ambiguous = 0;     // global search: another pose scored nearly as well
   std::size_t pending = 0;                // passed the registration checks, waiting for a partner
   std::size_t disabled_by_optimizer = 0;
+  GlobalSearchCounts global;              // the global search's share of all of the above
   std::size_t rejected_by_check() const {
-    return rejected_not_converged + rejected_correction + rejected_overlap + rejected_inconsistent;
+    return rejected_not_converged + rejected_correction + rejected_overlap + rejected_inconsistent + rejected_score +
+           rejected_ambiguous;
   }
   // "accepted A (D disabled by the optimiser), rejected R: not converged N, correction C, overlap O,
-  // inconsistent I; P pending"
+  // score S, ambiguous M, inconsistent I; P pending; global search: G candidates, accepted A (D
+  // disabled), rejected: score S, ambiguous M, refinement F, overlap O, inconsistent I; P pending"
   std::string summary() const;
 };
 
@@ -161,6 +238,7 @@ class KeyframeGraph {
     // one (to_pose_graph too); chi2 under the measured information at the last optimum.
     double scale = 1.0;
     double chi2 = 0.0;
+    bool global_search = false;  // a loop the global search found
   };
 
   // Throws std::invalid_argument naming the field when options.Validate() fails.
@@ -185,17 +263,25 @@ class KeyframeGraph {
 
  private:
   struct Candidate {
-    enum class Check { kPassed, kNotConverged, kCorrection, kOverlap };
+    enum class Check { kPassed, kNotConverged, kCorrection, kOverlap, kScore, kAmbiguous };
     Check check = Check::kNotConverged;
     LoopClosureAttempt attempt;
     Edge edge;  // from = old node, to = new node
   };
   // Registers and applies the registration checks; the edge is set when they pass.
   Candidate register_candidate(std::size_t old_index, std::size_t new_index) const;
+  // Global search: old keyframes within reach of the new one, their reach, best first.
+  std::vector<std::pair<std::size_t, double>> global_candidates(std::size_t new_index) const;
+  // Matches the new keyframe against the submap around the old one and applies the global checks.
+  Candidate match_submap(std::size_t old_index, std::size_t new_index, double reach_m) const;
+  // Shortest path (m) along odometry and enabled loop edges from node `from` to every node.
+  std::vector<double> graph_path_m(std::size_t from) const;
+  void count_rejection(const Candidate& candidate);
   // Mahalanobis distance of the cycle a * odometry * b^-1 * odometry (infinity if out of window).
   double cycle_mahalanobis(const Edge& a, const Edge& b) const;
   void accept(Candidate candidate, KeyframeGraphUpdate& update);
-  bool optimize(KeyframeGraphUpdate& update);
+  // Loops from loop_edges_[first_new_loop] on entered in this update.
+  bool optimize(KeyframeGraphUpdate& update, std::size_t first_new_loop);
 
   KeyframeGraphOptions options_;
   std::vector<Node> nodes_;
