@@ -14,10 +14,13 @@ function(semmap_target_defaults target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(SEMMAP_SANITIZE)
-    # The sanitizers' instrumentation defeats GCC's flow analysis, which then reports false
+    # With GCC the sanitizers' instrumentation defeats its flow analysis, which then reports false
     # -Wmaybe-uninitialized inside libstdc++ (std::regex, std::function); the Release build keeps it.
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                             -fno-sanitize-recover=undefined -Wno-maybe-uninitialized)
+                                             -fno-sanitize-recover=undefined)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+    endif()
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
     # Under AddressSanitizer Eigen stops trusting malloc's alignment and frees by hand; the
     # prebuilt static Ceres was compiled without it. A template both instantiate (the linker keeps

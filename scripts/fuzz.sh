@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer binary with clang (AddressSanitizer + UBSan) into build-fuzz/ and runs every
+# Builds the libFuzzer binary semmap_fuzz in the sanitizer build (scripts/configure-sanitize.sh:
+# clang, AddressSanitizer + UBSan) and runs every
 # fuzz target over its corpus (tests/fuzz/corpus/<target>) for a while.
 #   scripts/fuzz.sh                     every target, 3 s each (what CI runs)
 #   scripts/fuzz.sh --seconds 600       longer: the documented long run (docs/security.md)
 #   scripts/fuzz.sh --seconds 60 pcd    one target
-# New inputs that reach new code go to build-fuzz/corpus/<target> (not committed); a crash leaves
-# build-fuzz/crashes/<target>/crash-*, and the run fails. A crash, once fixed, is copied into
+# New inputs that reach new code go to build-sanitize/fuzz/corpus/<target> (not committed); a crash leaves
+# build-sanitize/fuzz/crashes/<target>/crash-*, and the run fails. A crash, once fixed, is copied into
 # tests/fuzz/corpus/<target>/ so that fuzz_corpus_tests replays it in the unit suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,12 +14,8 @@ seconds=3
 if [ "${1:-}" = "--seconds" ]; then seconds=$2; shift 2; fi
 scripts/setup.sh
 
-flags="-O1 -g1 -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
-CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSEMMAP_FUZZ=ON \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$flags" -DCMAKE_C_FLAGS_RELWITHDEBINFO="$flags" \
-  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DSEMMAP_BUILD_TESTS=OFF -DSEMMAP_BUILD_BENCH=OFF -DSEMMAP_UNIT_TESTS_ONLY=ON >/dev/null
-cmake --build build-fuzz --target semmap_fuzz -j "$(nproc)"
+scripts/configure-sanitize.sh
+cmake --build build-sanitize --target semmap_fuzz -j "$(nproc)"
 
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
@@ -33,16 +30,16 @@ export LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 status=0
 for t in "${targets[@]}"; do
-  mkdir -p "build-fuzz/corpus/$t" "build-fuzz/crashes/$t"
+  mkdir -p "build-sanitize/fuzz/corpus/$t" "build-sanitize/fuzz/crashes/$t"
   # -rss_limit_mb: an input that makes a reader allocate more than this is a finding, as is one
   # slower than -timeout seconds. -max_len: a few KiB reach every header and count field.
-  if SEMMAP_FUZZ_TARGET=$t timeout -s KILL $((seconds + 120)) build-fuzz/bin/semmap_fuzz "build-fuzz/corpus/$t" "tests/fuzz/corpus/$t" \
+  if SEMMAP_FUZZ_TARGET=$t timeout -s KILL $((seconds + 120)) build-sanitize/bin/semmap_fuzz "build-sanitize/fuzz/corpus/$t" "tests/fuzz/corpus/$t" \
       -max_total_time="$seconds" -rss_limit_mb=1024 -malloc_limit_mb=512 -timeout=10 -max_len=4096 \
-      -artifact_prefix="build-fuzz/crashes/$t/" -print_final_stats=1 >"build-fuzz/$t.log" 2>&1; then
-    echo "fuzz $t: $(grep -o 'stat::number_of_executed_units: *[0-9]*' "build-fuzz/$t.log" | grep -o '[0-9]*$') runs in ${seconds} s, no crash"
+      -artifact_prefix="build-sanitize/fuzz/crashes/$t/" -print_final_stats=1 >"build-sanitize/fuzz/$t.log" 2>&1; then
+    echo "fuzz $t: $(grep -o 'stat::number_of_executed_units: *[0-9]*' "build-sanitize/fuzz/$t.log" | grep -o '[0-9]*$') runs in ${seconds} s, no crash"
   else
-    echo "fuzz $t: FAILED, see build-fuzz/$t.log and build-fuzz/crashes/$t/" >&2
-    tail -30 "build-fuzz/$t.log" >&2
+    echo "fuzz $t: FAILED, see build-sanitize/fuzz/$t.log and build-sanitize/fuzz/crashes/$t/" >&2
+    tail -30 "build-sanitize/fuzz/$t.log" >&2
     status=1
   fi
 done

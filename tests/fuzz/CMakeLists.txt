@@ -9,9 +9,10 @@ semmap_add_test(fuzz_corpus_tests SOURCES corpus_test.cpp LIBS semmap_fuzz_targe
 
 if(SEMMAP_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    message(FATAL_ERROR "SEMMAP_FUZZ needs clang (libFuzzer): configure with CXX=clang++ (scripts/fuzz.sh does)")
+    message(FATAL_ERROR "SEMMAP_FUZZ needs clang (libFuzzer): configure with CXX=clang++ (scripts/configure-sanitize.sh does)")
   endif()
   add_executable(semmap_fuzz libfuzzer_entry.cpp)
   target_link_libraries(semmap_fuzz PRIVATE semmap_fuzz_targets)
+  semmap_target_defaults(semmap_fuzz)
   target_link_options(semmap_fuzz PRIVATE -fsanitize=fuzzer)
 endif()

@@ -10,8 +10,7 @@ double wrap(double angle) { return std::atan2(std::sin(angle), std::cos(angle));
 
 }  // namespace
 
-RouteFollower::RouteFollower(std::vector<Eigen::Vector2d> route, double speed_mps, double turn_rate_radps)
-    : speed_mps_(speed_mps), turn_rate_radps_(turn_rate_radps) {
+RouteFollower::RouteFollower(std::vector<Eigen::Vector2d> route, double speed_mps, double turn_rate_radps) {
   if (route.size() < 2) throw std::invalid_argument("a route needs at least 2 points");
   if (speed_mps <= 0 || turn_rate_radps <= 0) throw std::invalid_argument("speed and turn rate must be > 0");
   double t = 0;

@@ -32,8 +32,6 @@ class RouteFollower {
   };
   std::vector<Leg> legs_;
   std::vector<double> times_;
-  double speed_mps_;
-  double turn_rate_radps_;
 };
 
 struct OdometryOptions {
