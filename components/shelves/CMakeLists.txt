@@ -9,7 +9,7 @@ target_include_directories(semmap_shelves SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 semmap_add_test(shelves_tests SOURCES tests/slot_evaluation_test.cpp tests/bay_lattice_test.cpp tests/slot_edits_test.cpp
   tests/site_profile_test.cpp tests/shelf_detector_synthetic_test.cpp LIBS semmap::shelves)
-# Detection on the simulated warehouses (whole routes: a minute each; not in the sanitizer run).
+# Detection on the simulated warehouses (whole routes at 2.5 Hz: ~10 s each; not in the sanitizer run).
 semmap_add_test(shelf_detector_tests SOURCES tests/shelf_detector_test.cpp LIBS semmap::shelves semmap::sim
-  LABELS system TIMEOUT 600 COST 60)
+  LABELS system TIMEOUT 600 COST 20)
 semmap_add_node(shelves SOURCES node/shelves_node.cpp)

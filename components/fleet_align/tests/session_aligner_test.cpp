@@ -95,8 +95,9 @@ TEST(SessionAligner, ARestartedSessionIsFoundNearWhereTheRobotWasLastSeen) {
   // The prior off along the route (the robot drove on before the new pipeline saw its first
   // scan, or its last keyframe was a metre back): measured aligned to 0.063 m from -1.5 to +2 m;
   // at -2 and -3 m a slid frame and the true one both fit (ambiguous, refused); at +3 m the frame
-  // found is beyond prior_max_offset_m. Never a wrong frame accepted.
-  for (double off_m : {-3.0, -2.0, -1.5, -1.0, 1.0, 1.5, 2.0, 3.0}) {
+  // found is beyond prior_max_offset_m. Never a wrong frame accepted. The test takes the ends of
+  // that envelope (each offset is a whole alignment: seconds under the sanitizers).
+  for (double off_m : {-3.0, -1.5, 1.5, 3.0}) {
     const AlignmentOutcome o = aligner.align(fleet, session, truth_session.front() * level_transform(off_m, 0.0, 2.0 * kDeg));
     std::printf("prior %+.1f m along the route: %s\n", off_m, o.report.reason.c_str());
     if (std::abs(off_m) <= 1.5) {

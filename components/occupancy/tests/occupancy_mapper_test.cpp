@@ -21,7 +21,8 @@ struct SimulatedKeyframes {
   std::vector<Eigen::Vector2d> people_m;  // every walker at every step
 };
 
-// Coop-like with people walking; a keyframe every 10th scan (~1 m), 5 cm voxel-filtered.
+// Coop-like with people walking; a keyframe every second (~1 m), 5 cm voxel-filtered. The lidar
+// runs at 1 Hz, so that only the keyframes' scans are ray-cast (a tenth of the work of 10 Hz).
 const SimulatedKeyframes& coop_keyframes() {
   static const SimulatedKeyframes run = [] {
     SimulatedKeyframes r;
@@ -29,11 +30,11 @@ const SimulatedKeyframes& coop_keyframes() {
     sim::SimulationOptions options;
     options.duration_s = 60.0;
     options.lidar.azimuth_step_deg = 0.4;
+    options.lidar.rate_hz = 1.0;
     sim::Simulation simulation(r.world, options);
     for (std::size_t i = 0; i < simulation.step_count(); ++i) {
       sim::RobotFrame frame = simulation.step(i).front();
       for (const auto& person : simulation.people_at(i)) r.people_m.push_back(person.position_m);
-      if (i % 10 != 0) continue;
       r.clouds.push_back(voxel_filter(crop_range(frame.scan, 0.5, 60.0), 0.05));
       r.truth.push_back({frame.stamp_ns, frame.T_map_sensor});
     }

@@ -1,5 +1,5 @@
 // Shelf detection on the simulator's warehouses, on the map cloud a robot with perfect poses
-// would build (every scan at its true pose, 0.5-60 m, 0.1 m voxels: the simulator's
+// would build (scans along the whole route at their true poses, 0.5-60 m, 0.1 m voxels: like the simulator's
 // true_map.pcd), scored against the simulator's pick-slots (one-to-one within 0.4 m).
 #include <gtest/gtest.h>
 
@@ -25,6 +25,9 @@ SimulatedMap simulate_map(const std::string& world_name) {
   r.world = sim::build_world(sim::read_world(std::string(SEMMAP_SOURCE_DIR) + "/config/worlds/" + world_name + ".yaml"));
   sim::SimulationOptions options;
   options.lidar.azimuth_step_deg = 0.4;  // half the default's rays: twice as fast, same poles
+  // A scan every 0.4 s (~0.4 m of route) instead of 0.1 s: a quarter of the ray casting, and the
+  // 0.1 m voxel map holds the same poles (coop_like 546 of 552 slots against 552 at 10 Hz).
+  options.lidar.rate_hz = 2.5;
   sim::Simulation simulation(r.world, options);
   r.map.frame_id = "map";
   for (std::size_t i = 0; i < simulation.step_count(); ++i) {
@@ -59,7 +62,7 @@ TEST(ShelfDetector, FindsThePickSlotsOfTheOrklaLikeWarehouse) {
 }
 
 TEST(ShelfDetector, FindsThePickSlotsOfTheCoopLikeWarehouse) {
-  // Measured 552 of 552 with no false positive (the seed reports > 0.99 at Coop).
+  // Measured 546 of 552 with no false positive at 2.5 Hz (the seed reports > 0.99 at Coop).
   EXPECT_GE(detect_and_score("coop_like", "coop").f1, 0.98);
 }
 
