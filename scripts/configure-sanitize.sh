@@ -4,8 +4,9 @@
 # the unit suite (scripts/test.sh --sanitize) and the fuzzer (scripts/fuzz.sh, target semmap_fuzz):
 # CI compiled the libraries twice before, once per tool.
 # -O2 -g1: clang at -O1 inlines too little for Eigen's templates, and the registration-heavy
-# unit tests ran 1.7x slower than at -O2 (SessionAligner.ARestartedSession...: 57 s against 33 s)
-# for the same compile time; -g1 keeps the line tables, so reports show function, file and line.
+# unit tests ran 1.7x slower than at -O2 (SessionAligner.ARestartedSession...: 57 s against 33 s);
+# build plus unit tests came out about even (docs/performance.md, "Build and CI"). -g1 keeps the
+# line tables, so reports show function, file and line.
 # NDEBUG as in the other builds (with asserts on, the suite took as long; nothing more was found).
 set -euo pipefail
 cd "$(dirname "$0")/.."

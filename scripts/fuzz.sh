@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer binary semmap_fuzz in the sanitizer build (scripts/configure-sanitize.sh:
-# clang, AddressSanitizer + UBSan) and runs every
-# fuzz target over its corpus (tests/fuzz/corpus/<target>) for a while.
-#   scripts/fuzz.sh                     every target, 3 s each (what CI runs)
+# clang, AddressSanitizer + UBSan) and runs every fuzz target over its corpus
+# (tests/fuzz/corpus/<target>) for a while.
+#   scripts/fuzz.sh                     every target, 3 s each (CI runs --seconds 1)
 #   scripts/fuzz.sh --seconds 600       longer: the documented long run (docs/security.md)
 #   scripts/fuzz.sh --seconds 60 pcd    one target
-# New inputs that reach new code go to build-sanitize/fuzz/corpus/<target> (not committed); a crash leaves
-# build-sanitize/fuzz/crashes/<target>/crash-*, and the run fails. A crash, once fixed, is copied into
+# New inputs that reach new code go to build-sanitize/fuzz/corpus/<target> (not committed); a
+# crash leaves build-sanitize/fuzz/crashes/<target>/crash-*, and the run fails. A crash, once fixed, is copied into
 # tests/fuzz/corpus/<target>/ so that fuzz_corpus_tests replays it in the unit suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
