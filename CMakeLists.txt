@@ -40,7 +40,8 @@ if(SEMMAP_BUILD_TESTS)
   include(GoogleTest)
   # The layering rule that the compiler cannot see: no algorithm library includes DDS.
   add_test(NAME Architecture.AlgorithmLibrariesIncludeNoDds
-           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/tests/architecture/dds_free_libraries.cmake)
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                   -P ${CMAKE_SOURCE_DIR}/tests/architecture/dds_free_libraries.cmake)
   set_tests_properties(Architecture.AlgorithmLibrariesIncludeNoDds PROPERTIES LABELS unit TIMEOUT 30)
 endif()
 

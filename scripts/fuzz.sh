@@ -6,8 +6,9 @@
 #   scripts/fuzz.sh --seconds 600       longer: the documented long run (docs/security.md)
 #   scripts/fuzz.sh --seconds 60 pcd    one target
 # New inputs that reach new code go to build-sanitize/fuzz/corpus/<target> (not committed); a
-# crash leaves build-sanitize/fuzz/crashes/<target>/crash-*, and the run fails. A crash, once fixed, is copied into
-# tests/fuzz/corpus/<target>/ so that fuzz_corpus_tests replays it in the unit suite.
+# crash leaves build-sanitize/fuzz/crashes/<target>/crash-*, and the run fails. A crash, once
+# fixed, is copied into tests/fuzz/corpus/<target>/ so that fuzz_corpus_tests replays it in the
+# unit suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=3
@@ -16,6 +17,7 @@ scripts/setup.sh
 
 scripts/configure-sanitize.sh
 cmake --build build-sanitize --target semmap_fuzz -j "$(nproc)"
+out=build-sanitize/fuzz  # corpus/, crashes/ and one log per target
 
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
@@ -30,16 +32,16 @@ export LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 status=0
 for t in "${targets[@]}"; do
-  mkdir -p "build-sanitize/fuzz/corpus/$t" "build-sanitize/fuzz/crashes/$t"
+  mkdir -p "$out/corpus/$t" "$out/crashes/$t"
   # -rss_limit_mb: an input that makes a reader allocate more than this is a finding, as is one
   # slower than -timeout seconds. -max_len: a few KiB reach every header and count field.
-  if SEMMAP_FUZZ_TARGET=$t timeout -s KILL $((seconds + 120)) build-sanitize/bin/semmap_fuzz "build-sanitize/fuzz/corpus/$t" "tests/fuzz/corpus/$t" \
+  if SEMMAP_FUZZ_TARGET=$t timeout -s KILL $((seconds + 120)) build-sanitize/bin/semmap_fuzz "$out/corpus/$t" "tests/fuzz/corpus/$t" \
       -max_total_time="$seconds" -rss_limit_mb=1024 -malloc_limit_mb=512 -timeout=10 -max_len=4096 \
-      -artifact_prefix="build-sanitize/fuzz/crashes/$t/" -print_final_stats=1 >"build-sanitize/fuzz/$t.log" 2>&1; then
-    echo "fuzz $t: $(grep -o 'stat::number_of_executed_units: *[0-9]*' "build-sanitize/fuzz/$t.log" | grep -o '[0-9]*$') runs in ${seconds} s, no crash"
+      -artifact_prefix="$out/crashes/$t/" -print_final_stats=1 >"$out/$t.log" 2>&1; then
+    echo "fuzz $t: $(grep -o 'stat::number_of_executed_units: *[0-9]*' "$out/$t.log" | grep -o '[0-9]*$') runs in ${seconds} s, no crash"
   else
-    echo "fuzz $t: FAILED, see build-sanitize/fuzz/$t.log and build-sanitize/fuzz/crashes/$t/" >&2
-    tail -30 "build-sanitize/fuzz/$t.log" >&2
+    echo "fuzz $t: FAILED, see $out/$t.log and $out/crashes/$t/" >&2
+    tail -30 "$out/$t.log" >&2
     status=1
   fi
 done
