@@ -83,6 +83,14 @@ target_link_libraries(declutter_bench PRIVATE semmap::declutter CLI11::CLI11 Pkg
 target_include_directories(declutter_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(declutter_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 semmap_target_defaults(declutter_bench)
+
+# ROSE on the shared furnished floor plans, the original Python ROSE beside it (bench/peers/rose_original.py).
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+add_executable(declutter_plans_bench declutter_plans_bench.cpp)
+target_link_libraries(declutter_plans_bench PRIVATE semmap::declutter CLI11::CLI11 opencv_core opencv_imgcodecs)
+target_include_directories(declutter_plans_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(declutter_plans_bench PRIVATE SEMMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+semmap_target_defaults(declutter_plans_bench)
 # CLiFF-map of THÖR1 beside the reference implementation's map of it.
 add_executable(flow_bench flow_bench.cpp)
 target_link_libraries(flow_bench PRIVATE semmap::flow CLI11::CLI11)

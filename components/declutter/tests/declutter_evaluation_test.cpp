@@ -49,5 +49,38 @@ TEST(DeclutterEvaluation, CountsKeptStructureAndRemovedClutter) {
   EXPECT_THROW(evaluate_declutter(input, other_geometry, structure, goods, clutter), std::invalid_argument);
 }
 
+TEST(PlanEvaluation, WallsKeptWithinOneCellAndClutterAwayFromWalls) {
+  OccupancyGrid input = blank(), empty_plan = blank();
+  for (int x = 0; x < 10; ++x) input.at(x, 5) = empty_plan.at(x, 5) = OccupancyGrid::kOccupied;  // a wall
+  input.at(2, 2) = input.at(3, 2) = OccupancyGrid::kOccupied;  // a desk's edge, 3 cells off the wall
+  input.at(4, 6) = OccupancyGrid::kOccupied;  // touches the wall: neither structure nor clutter
+  OccupancyGrid out = input;
+  for (int x = 0; x < 5; ++x) {  // redrawn one row up: kept within the slack
+    out.at(x, 5) = OccupancyGrid::kFree;
+    out.at(x, 6) = OccupancyGrid::kOccupied;
+  }
+  for (int x = 7; x < 10; ++x) out.at(x, 5) = OccupancyGrid::kFree;  // the wall's end removed
+  out.at(2, 2) = OccupancyGrid::kFree;
+  const PlanEvaluation e = evaluate_against_plan(input, out, empty_plan);
+  EXPECT_EQ(e.structure_cells, 10u);
+  EXPECT_EQ(e.structure_kept, 8u);  // x = 7 still has x = 6 beside it; x = 8 and 9 have nothing
+  EXPECT_EQ(e.clutter_cells, 2u);
+  EXPECT_EQ(e.clutter_removed, 1u);
+  EXPECT_DOUBLE_EQ(e.structure_kept_share(), 0.8);
+  EXPECT_DOUBLE_EQ(e.clutter_removed_share(), 0.5);
+  // Without slack the redrawn half is lost and the touching cell becomes clutter.
+  const PlanEvaluation strict = evaluate_against_plan(input, out, empty_plan, 0);
+  EXPECT_EQ(strict.structure_kept, 2u);  // x = 5 and 6
+  EXPECT_EQ(strict.clutter_cells, 3u);
+}
+
+TEST(PlanEvaluation, RefusesGridsOfDifferentSizesAndNegativeSlack) {
+  OccupancyGrid small = blank();
+  small.width = 10;
+  small.cells.assign(100, OccupancyGrid::kFree);
+  EXPECT_THROW(evaluate_against_plan(blank(), blank(), small), std::invalid_argument);
+  EXPECT_THROW(evaluate_against_plan(blank(), blank(), blank(), -1), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace semmap::declutter

@@ -33,4 +33,21 @@ DeclutterEvaluation evaluate_declutter(const OccupancyGrid& input, const Occupan
                                        const OccupancyGrid& structure_truth, const OccupancyGrid& rack_goods_truth,
                                        const OccupancyGrid& clutter_truth);
 
+// Decluttering against a floor plan drawn empty and furnished (the shared furnished_plans set): the
+// empty plan's occupied cells are the structure, what the furnished plan adds is clutter.
+struct PlanEvaluation {
+  std::size_t structure_cells = 0;  // occupied in the input and in the empty plan
+  std::size_t structure_kept = 0;   // ... with an occupied decluttered cell within slack_cells
+  std::size_t clutter_cells = 0;    // occupied in the input, no empty-plan cell within slack_cells
+  std::size_t clutter_removed = 0;  // ... free in the decluttered map
+  double structure_kept_share() const { return DeclutterEvaluation::share(structure_kept, structure_cells); }
+  double clutter_removed_share() const { return DeclutterEvaluation::share(clutter_removed, clutter_cells); }
+};
+
+// input (the furnished plan), decluttered and empty_plan: same width and height (cells >= 65
+// occupied). slack_cells (Chebyshev) forgives a wall redrawn a cell off between the two drawings.
+// Throws std::invalid_argument when the sizes differ or slack_cells < 0.
+PlanEvaluation evaluate_against_plan(const OccupancyGrid& input, const OccupancyGrid& decluttered,
+                                     const OccupancyGrid& empty_plan, int slack_cells = 1);
+
 }  // namespace semmap::declutter
