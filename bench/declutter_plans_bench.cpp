@@ -21,6 +21,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -89,6 +90,14 @@ PeerRun run_original(const std::string& rose_dir, const OccupancyGrid& input, co
   return run;
 }
 
+// The value after "key": in the peer's one-line JSON, as printed ("null" when it has none).
+std::string json_field(const std::string& line, const std::string& key) {
+  const std::size_t at = line.find("\"" + key + "\": ");
+  if (at == std::string::npos) return "?";
+  const std::size_t from = at + key.size() + 4;
+  return line.substr(from, line.find_first_of(",}", from) - from);
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
@@ -115,6 +124,7 @@ int main(int argc, char** argv) {
   std::size_t min_clutter = 200;
   bool diagnose = false;
   double fixed_threshold = -1;
+  bool automatic = false;
   double band_half_width = -1;
   app.add_option("--plans", plans_dir, "folder of NAME.png + NAME_furnitures.png")->capture_default_str();
   app.add_option("--rose-dir", rose_dir, "checkout of github.com/tkucner/rose (the peer; without it only semmap runs)");
@@ -122,7 +132,8 @@ int main(int argc, char** argv) {
   app.add_option("--only", only, "one plan");
   app.add_option("--occupied-below", occupied_below, "grey (0..1) below which a plan's pixel is occupied")->capture_default_str();
   app.add_option("--min-clutter", min_clutter, "plans with fewer clutter cells get no clutter figure")->capture_default_str();
-  app.add_option("--threshold", fixed_threshold, "a fixed threshold instead of the automatic one");
+  app.add_option("--threshold", fixed_threshold, "semmap's fixed threshold (default: RoseOptions' filter_level)");
+  app.add_flag("--automatic", automatic, "semmap with the Gaussian mixture's threshold (automatic_threshold)");
   app.add_option("--band", band_half_width, "band_half_width_cells");
   app.add_flag("--diagnose", diagnose, "print the score's quantiles on structure and clutter cells (stderr)");
   CLI11_PARSE(app, argc, argv);
@@ -164,10 +175,8 @@ int main(int argc, char** argv) {
     const OccupancyGrid empty_plan = binarised(empty_image, occupied_below);
     const OccupancyGrid input = binarised(furnished_image, occupied_below);
     semmap::declutter::RoseOptions options;
-    if (fixed_threshold >= 0) {
-      options.automatic_threshold = false;
-      options.filter_level = fixed_threshold;
-    }
+    if (fixed_threshold >= 0) options.filter_level = fixed_threshold;
+    if (automatic) options.automatic_threshold = true;
     if (band_half_width > 0) options.band_half_width_cells = band_half_width;
     const semmap::declutter::DeclutterResult result = semmap::declutter::declutter(input, options);
     const semmap::declutter::PlanEvaluation e = semmap::declutter::evaluate_against_plan(input, result.decluttered, empty_plan);
@@ -212,17 +221,19 @@ int main(int argc, char** argv) {
           e.clutter_removed_share() < p.clutter_removed_share()) {
         ++below_both;
       }
-      std::printf(" %s / %s | %s |", cell(p.structure_kept_share(), true).c_str(),
-                  cell(p.clutter_removed_share(), has_clutter).c_str(), peer.summary.c_str());
+      const std::string peer_threshold = json_field(peer.summary, "threshold");
+      std::printf(" %s / %s | %.6s | %s | %.1f |", cell(p.structure_kept_share(), true).c_str(),
+                  cell(p.clutter_removed_share(), has_clutter).c_str(), peer_threshold.c_str(),
+                  json_field(peer.summary, "directions").c_str(), std::atof(json_field(peer.summary, "cpu_s").c_str()));
       if (!images_dir.empty()) fs::copy_file(work / "output.png", fs::path(images_dir) / (name + "_original.png"), fs::copy_options::overwrite_existing);
     }
     std::printf("\n");
     std::fflush(stdout);
   }
-  std::printf("semmap: structure kept median %.2f, worst %.2f; clutter removed median %.2f, worst %.2f (%zu plans with clutter)\n",
+  std::printf("semmap: structure kept median %.3f, worst %.3f; clutter removed median %.3f, worst %.3f (%zu plans with clutter)\n",
               median(kept), minimum(kept), median(removed), minimum(removed), removed.size());
   if (!rose_dir.empty()) {
-    std::printf("original: structure kept median %.2f, worst %.2f; clutter removed median %.2f, worst %.2f\n", median(peer_kept),
+    std::printf("original: structure kept median %.3f, worst %.3f; clutter removed median %.3f, worst %.3f\n", median(peer_kept),
                 minimum(peer_kept), median(peer_removed), minimum(peer_removed));
     std::printf("plans where semmap is below the original on both measures: %d\n", below_both);
   }

@@ -75,7 +75,7 @@ TEST(DeclutterTool, WritesTheDeclutteredMapScoreAndSummary) {
   const ToolRun run = run_semmap({"declutter", dir + "/hall.yaml", "--out", dir + "/out"}, dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("threshold"), std::string::npos) << run.out;
-  EXPECT_NE(run.out.find("(automatic)"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("(fixed)"), std::string::npos) << run.out;  // filter_level 0.18 by default
 
   const json rose = json::parse(read_file(dir + "/out/rose.json"));
   ASSERT_EQ(rose.at("directions_rad").size(), 2u) << rose.dump();
@@ -86,10 +86,18 @@ TEST(DeclutterTool, WritesTheDeclutteredMapScoreAndSummary) {
   }
   EXPECT_LT(to_x, 0.5);
   EXPECT_LT(to_y, 0.5);
-  EXPECT_EQ(rose.at("threshold_automatic"), true);
+  EXPECT_EQ(rose.at("threshold_automatic"), false);
+  EXPECT_EQ(rose.at("threshold"), 0.18);
   const double threshold = rose.at("threshold").get<double>();
-  EXPECT_GT(threshold, 0.0);
-  EXPECT_LT(threshold, 1.0);
+
+  // --threshold auto: the Gaussian mixture's threshold, strictly inside (0, 1).
+  const ToolRun automatic = run_semmap({"declutter", dir + "/hall.yaml", "--out", dir + "/auto", "--threshold", "auto"}, dir);
+  ASSERT_EQ(automatic.exit_code, 0) << automatic.err;
+  EXPECT_NE(automatic.out.find("(automatic)"), std::string::npos) << automatic.out;
+  const json rose_auto = json::parse(read_file(dir + "/auto/rose.json"));
+  EXPECT_EQ(rose_auto.at("threshold_automatic"), true);
+  EXPECT_GT(rose_auto.at("threshold").get<double>(), 0.0);
+  EXPECT_LT(rose_auto.at("threshold").get<double>(), 1.0);
 
   // Same geometry; removed cells are occupied cells made free, as many as rose.json says.
   const OccupancyGrid out = read_map_server_yaml(dir + "/out/decluttered.yaml");

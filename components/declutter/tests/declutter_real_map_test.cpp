@@ -41,7 +41,9 @@ TEST(DeclutterRealMap, ArlaWarehouseIsRectilinear) {
   ASSERT_EQ(grid.width, 1351);
   ASSERT_EQ(grid.height, 2017);
 
-  const DeclutterResult r = declutter(grid);
+  RoseOptions automatic;  // the mixture on a real map (the default is the fixed filter_level)
+  automatic.automatic_threshold = true;
+  const DeclutterResult r = declutter(grid, automatic);
   ASSERT_EQ(r.status, DeclutterStatus::kOk);
   EXPECT_EQ(r.occupied_cells, 9861u);
   ASSERT_EQ(r.directions_rad.size(), 2u);

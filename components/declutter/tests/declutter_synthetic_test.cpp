@@ -79,8 +79,9 @@ void expect_invariants(const OccupancyGrid& in, const DeclutterResult& r, const 
   }
 }
 
-// Measured (default options): directions within 0.002 deg; clutter removed 99.0 % (0 deg) and
-// 94.8 % (30 deg); structure kept 100.0 % and 99.9 %. The bounds leave room for other seeds and
+// Measured (default options, the fixed 0.18): directions within 0.002 deg; clutter removed 92.8 %
+// (0 deg) and 96.2 % (30 deg); structure kept 100.0 % and 99.7 % (the mixture's 0.251 and 0.162:
+// 99.0 / 94.8 % removed, 100.0 / 99.9 % kept). The bounds leave room for other seeds and
 // small method changes but fail when a direction is off by a bin, when the band misses the
 // structure (structure kept drops far below 98 %) or when the threshold stops splitting (clutter
 // removed drops towards 0).
@@ -92,9 +93,30 @@ TEST(DeclutterSynthetic, RectilinearWarehouseDirectionsAndClutter) {
   ASSERT_EQ(r.directions_rad.size(), 2u);
   EXPECT_LT(nearest_direction_error_deg(r, 0.0), 0.2);
   EXPECT_LT(nearest_direction_error_deg(r, M_PI / 2), 0.2);
+  EXPECT_FALSE(r.threshold_automatic);  // the fixed filter_level by default
+  EXPECT_EQ(r.threshold, RoseOptions{}.filter_level);
+  const Outcome o = outcome(w, r);
+  std::printf("[ measured ] %s: threshold %.3f, clutter removed %.1f %%, structure kept %.1f %%\n",
+              ::testing::UnitTest::GetInstance()->current_test_info()->name(), r.threshold, 100 * o.clutter_removed,
+              100 * o.structure_kept);
+  EXPECT_GT(o.clutter_removed, 0.90);
+  EXPECT_GT(o.structure_kept, 0.98);
+}
+
+// The mixture's threshold (automatic_threshold), where clutter is plentiful (the synthetic
+// warehouse: 120 blobs): it lies between the two means and splits as well as the fixed one.
+TEST(DeclutterSynthetic, AutomaticThresholdSplitsBetweenTheMeansWhereClutterIsPlentiful) {
+  const auto w = testing::make_warehouse(0.0, 120, 1);
+  RoseOptions options;
+  options.automatic_threshold = true;
+  const DeclutterResult r = declutter(w.grid, options);
+  expect_invariants(w.grid, r, options);
   EXPECT_TRUE(r.threshold_automatic);
   EXPECT_TRUE(r.threshold_between_means);
   const Outcome o = outcome(w, r);
+  std::printf("[ measured ] %s: threshold %.3f, clutter removed %.1f %%, structure kept %.1f %%\n",
+              ::testing::UnitTest::GetInstance()->current_test_info()->name(), r.threshold, 100 * o.clutter_removed,
+              100 * o.structure_kept);
   EXPECT_GT(o.clutter_removed, 0.90);
   EXPECT_GT(o.structure_kept, 0.98);
 }
@@ -107,6 +129,9 @@ TEST(DeclutterSynthetic, RotatedWarehouseDirectionsAndClutter) {
   EXPECT_LT(nearest_direction_error_deg(r, 30.0 * M_PI / 180), 0.2);
   EXPECT_LT(nearest_direction_error_deg(r, 120.0 * M_PI / 180), 0.2);
   const Outcome o = outcome(w, r);
+  std::printf("[ measured ] %s: threshold %.3f, clutter removed %.1f %%, structure kept %.1f %%\n",
+              ::testing::UnitTest::GetInstance()->current_test_info()->name(), r.threshold, 100 * o.clutter_removed,
+              100 * o.structure_kept);
   EXPECT_GT(o.clutter_removed, 0.90);
   EXPECT_GT(o.structure_kept, 0.98);
 }

@@ -4,7 +4,9 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
+#include <string>
 
 #include "semmap/core/bounded_file.hpp"
 #include "semmap/core/io_error.hpp"
@@ -18,7 +20,8 @@ namespace semmap::tools {
 namespace {
 
 struct DeclutterArgs {
-  std::string map_path, out_dir, threshold = "auto";
+  std::string map_path, out_dir;
+  std::optional<std::string> threshold;  // not given: RoseOptions' default (the fixed filter_level)
   double occupied_thresh = -1;  // < 0: the YAML's
 };
 
@@ -45,9 +48,10 @@ OccupancyGrid read_map(const DeclutterArgs& args) {
 
 int run_declutter(const DeclutterArgs& args) {
   check_outputs({{"map", args.map_path}}, {{"--out", args.out_dir, true}});
-  const auto threshold = parse_threshold(args.threshold);
+  const auto threshold = args.threshold ? parse_threshold(*args.threshold)
+                                        : std::optional<std::optional<double>>{declutter::RoseOptions{}.filter_level};
   if (!threshold) {
-    std::cerr << "semmap declutter: --threshold: expected auto or a number in [0, 1] (got '" << args.threshold << "')\n";
+    std::cerr << "semmap declutter: --threshold: expected auto or a number in [0, 1] (got '" << *args.threshold << "')\n";
     return 2;
   }
   if (args.occupied_thresh >= 0 && args.occupied_thresh > 1) {
@@ -101,8 +105,9 @@ Tool add_declutter(CLI::App& app) {
   command->add_option("map", args->map_path, "map_server YAML (its image beside it)")->required();
   command->add_option("--out", args->out_dir, "folder to write decluttered.yaml/.pgm, score.png/.pgm, removed.png, rose.json")
       ->required();
-  command->add_option("--threshold", args->threshold, "auto (Gaussian mixture) or a fixed score threshold in [0, 1]")
-      ->capture_default_str();
+  command->add_option("--threshold", args->threshold,
+                      "a fixed score threshold in [0, 1] (default " + std::to_string(declutter::RoseOptions{}.filter_level).substr(0, 4) +
+                          "), or auto (the Gaussian mixture)");
   command->add_option("--occupied-thresh", args->occupied_thresh,
                       "read the map with this occupied_thresh instead of the YAML's (e.g. 0.65 for arla_state.yaml)");
   return {command, [=] { return run_declutter(*args); }};

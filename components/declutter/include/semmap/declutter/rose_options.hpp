@@ -26,9 +26,12 @@ struct RoseOptions {
   // Half-width of the band kept around each peak direction in the spectrum, in frequency cells
   // (original: its line offset par = 50 over a normal of length 20, i.e. 2.5 cells).
   double band_half_width_cells = 2.5;
-  // Threshold on the score (normalised to [0, 1] by its maximum over occupied cells): automatic
-  // (two-component Gaussian mixture) or the fixed filter_level (the original's Orkla value 0.18).
-  bool automatic_threshold = true;
+  // Threshold on the score (normalised to [0, 1] by its maximum over occupied cells): the fixed
+  // filter_level (the original's Orkla value 0.18, which its ROSE.py applies), or automatic (the
+  // two-component Gaussian mixture of its histogram_filtering). Fixed by default: where clutter is
+  // scarce the mixture splits the walls themselves by length (furnished floor plans: 0.71 of the
+  // walls kept, against 0.95 at 0.18; docs/methods/declutter.md).
+  bool automatic_threshold = false;
   double filter_level = 0.18;
 
   std::optional<OptionError> Validate() const;
