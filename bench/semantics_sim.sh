@@ -43,15 +43,19 @@ for world in "${worlds[@]}"; do
   fi
   $semmap flow "$d/sim/people/tracks.csv" --out "$s/flow/cliff.csv" --png "$s/flow/flow.png" > "$s/flow.log" 2>&1
   flow=$(grep -oE '[0-9.]+ s$' "$s/flow.log" | head -1 | cut -d' ' -f1)
-  st=$($semmap storage --map "$s/declutter/decluttered.yaml" --flow "$s/flow/cliff.csv" --slots "$d/true/slots.json" --out "$s/storage" 2> "$s/storage.log")
+  # The robot's path: its true poses, in the truth's frame as the aligned map (a user gives the
+  # map's own trajectory, in the map's frame).
+  st=$($semmap storage --map "$s/declutter/decluttered.yaml" --flow "$s/flow/cliff.csv" --slots "$d/true/slots.json" \
+      --poses "$d/sim/robot1/poses.tum" --out "$s/storage" 2> "$s/storage.log")
   regions=$(echo "$st" | grep -oE '^[0-9]+ storage regions' | cut -d' ' -f1)
-  es=$($semmap eval-storage "$s/storage/storage_mask.yaml" --truth "$gt" --tracks "$d/sim/people/tracks.csv" --json)
-  rows_storage+=("$(python3 -c "import json,sys; r=json.loads(sys.argv[1]); print('| $world | $regions | %.1f | %.2f | %.2f | %.2f | %.1f %% | %.2f | %.2f | $flow |' % (r['storage_m2'], r['on_structure_m2'], r['on_flow_m2'], r['on_clutter_m2'], 100*r['free_and_quiet_share'], r['min_distance_to_structure_m'], r['min_distance_to_flow_m']))" "$es")")
+  es=$($semmap eval-storage "$s/storage/storage_mask.yaml" --truth "$gt" --tracks "$d/sim/people/tracks.csv" \
+      --poses "$d/sim/robot1/poses.tum" --json)
+  rows_storage+=("$(python3 -c "import json,sys; r=json.loads(sys.argv[1]); print('| $world | $regions | %.1f | %.2f | %.2f | %.2f | %.1f %% | %.2f | %.2f | %.2f | %.1f / %.1f | %.2f | $flow |' % (r['storage_m2'], r['on_structure_m2'], r['on_flow_m2'], r['on_clutter_m2'], 100*r['free_and_quiet_share'], r['min_distance_to_structure_m'], r['min_distance_to_flow_m'], r['near_path_m2'], r['reachable_m2'], r['reachable_with_storage_m2'], r['cut_off_m2']))" "$es")")
 done
 echo "| world | directions (deg) | threshold | clutter removed (cells) | structure kept (cells) | rack goods removed (cells) | declutter time |"
 echo "|---|---|---|---|---|---|---|"
 printf '%s\n' "${rows_declutter[@]}"
 echo
-echo "| world | regions | storage m² | on racks/walls m² | where people walked m² | on clutter m² | free and quiet | nearest structure m | nearest walked cell m | flow s |"
-echo "|---|---|---|---|---|---|---|---|---|---|"
+echo "| world | regions | storage m² | on racks/walls m² | where people walked m² | on clutter m² | free and quiet | nearest structure m | nearest walked cell m | within 1 m of the robot's path m² | reachable m² (with storage) | cut off m² | flow s |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 printf '%s\n' "${rows_storage[@]}"

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "path_raster.hpp"
 #include "semmap/occupancy/map_comparison.hpp"
 
 namespace semmap::storage {
@@ -63,6 +65,34 @@ StorageEvaluation evaluate_storage(const OccupancyGrid& storage, const Occupancy
       e.free_and_quiet += truth == OccupancyGrid::kFree && !on_structure && !on_clutter && !on_flow;
     }
   }
+  return e;
+}
+
+StorageBlockingEvaluation evaluate_storage_blocking(const OccupancyGrid& storage, const OccupancyGrid& truth_map,
+                                                    const std::vector<std::vector<Eigen::Vector2d>>& paths,
+                                                    double path_distance_m, double robot_radius_m, double min_part_m2) {
+  if (!(std::isfinite(path_distance_m) && path_distance_m >= 0)) {
+    throw std::invalid_argument("evaluate_storage_blocking: path_distance_m must be finite and >= 0");
+  }
+  StorageBlockingEvaluation e;
+  const double cell_m2 = storage.resolution_m * storage.resolution_m;
+  if (!paths.empty() && !storage.cells.empty()) {
+    const cv::Mat to_path = detail::distance_to_cells(storage, detail::rasterised_paths(storage, paths));
+    std::size_t near = 0;
+    for (int y = 0; y < storage.height; ++y) {
+      for (int x = 0; x < storage.width; ++x) near += storage.at(x, y) >= 65 && to_path.at<float>(y, x) <= path_distance_m;
+    }
+    e.near_path_m2 = static_cast<double>(near) * cell_m2;
+  }
+  // The storage resampled into the truth's cells (nearest: the cell under each truth cell's centre).
+  std::vector<std::uint8_t> stored(truth_map.cells.size(), 0);
+  for (int y = 0; y < truth_map.height; ++y) {
+    for (int x = 0; x < truth_map.width; ++x) {
+      const auto cell = storage.cell_at_m(truth_map.cell_centre_m(x, y));
+      stored[truth_map.index(x, y)] = cell && storage.at(cell->x(), cell->y()) >= 65;
+    }
+  }
+  e.reachability = ReachabilityCheck(truth_map, robot_radius_m, min_part_m2).change(stored);
   return e;
 }
 

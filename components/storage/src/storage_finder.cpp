@@ -2,13 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
+#include <map>
+#include <tuple>
 #include <string>
 #include <utility>
 #include <stdexcept>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "path_raster.hpp"
+#include "semmap/storage/reachability.hpp"
 
 namespace semmap::storage {
 
@@ -19,11 +25,21 @@ std::optional<OptionError> StorageOptions::Validate() const {
   if (auto e = require_in_range("busy_share", busy_share, 0.0, 1.0)) return e;
   if (auto e = require_non_negative("slot_access_m", slot_access_m)) return e;
   if (auto e = require_non_negative("min_region_area_m2", min_region_area_m2)) return e;
+  if (auto e = require_non_negative("open_floor_width_m", open_floor_width_m)) return e;
+  if (auto e = require_non_negative("path_clearance_m", path_clearance_m)) return e;
+  if (auto e = require_non_negative("robot_radius_m", robot_radius_m)) return e;
+  if (auto e = require_non_negative("min_cut_off_area_m2", min_cut_off_area_m2)) return e;
+  if (auto e = require_positive("reachability_tile_m", reachability_tile_m)) return e;
   const std::pair<const char*, double> lengths[] = {{"pallet_length_m", pallet_length_m},
                                                     {"pallet_width_m", pallet_width_m},
                                                     {"clearance_m", clearance_m},
                                                     {"slot_access_m", slot_access_m},
-                                                    {"min_region_area_m2", min_region_area_m2}};
+                                                    {"min_region_area_m2", min_region_area_m2},
+                                                    {"open_floor_width_m", open_floor_width_m},
+                                                    {"path_clearance_m", path_clearance_m},
+                                                    {"robot_radius_m", robot_radius_m},
+                                                    {"min_cut_off_area_m2", min_cut_off_area_m2},
+                                                    {"reachability_tile_m", reachability_tile_m}};
   for (const auto& [field, v] : lengths) {
     if (!std::isfinite(v)) return OptionError{field, "must be finite (got " + std::to_string(v) + ")"};
   }
@@ -109,7 +125,7 @@ std::vector<Eigen::Vector2d> region_polygon(const OccupancyGrid& grid, const cv:
 
 StorageResult find_storage(const OccupancyGrid& decluttered, const std::optional<FlowInput>& flow,
                            const std::vector<PickSlot>& pick_slots, const StorageOptions& options,
-                           const ResourceLimits& limits) {
+                           const ResourceLimits& limits, const std::vector<RobotPath>& robot_paths) {
   if (auto e = options.Validate()) throw std::invalid_argument("storage options: " + e->field + " " + e->rule);
   if (auto e = decluttered.Validate()) throw std::invalid_argument("storage map: " + e->field + " " + e->rule);
   if (decluttered.cells.size() > limits.max_grid_cells) {
@@ -200,15 +216,58 @@ StorageResult find_storage(const OccupancyGrid& decluttered, const std::optional
                            slot.depth_m / 2 + options.slot_access_m, [&](std::size_t i) { blocked[i] = 1; });
   }
 
+  // Aisles and corridors: free floor outside the opening of the free space by a disc of half
+  // open_floor_width_m, i.e. where no such disc fits.
+  const double half_cell_diagonal_m = M_SQRT1_2 * decluttered.resolution_m;
+  if (options.open_floor_width_m > 0) {
+    std::vector<std::uint8_t> not_free(n, 0);
+    for (std::size_t i = 0; i < n; ++i) not_free[i] = is_free(decluttered.cells[i]) ? 0 : 1;
+    const cv::Mat to_structure = distance_to(decluttered, not_free, true);
+    std::vector<std::uint8_t> disc_centres(n, 0);
+    for (int y = 0; y < decluttered.height; ++y) {
+      for (int x = 0; x < decluttered.width; ++x) {
+        disc_centres[decluttered.index(x, y)] = to_structure.at<float>(y, x) >= options.open_floor_width_m / 2;
+      }
+    }
+    const cv::Mat to_disc_centre = distance_to(decluttered, disc_centres, false);
+    std::size_t corridor = 0;
+    for (int y = 0; y < decluttered.height; ++y) {
+      for (int x = 0; x < decluttered.width; ++x) {
+        const std::size_t i = decluttered.index(x, y);
+        if (!is_free(decluttered.cells[i]) || to_disc_centre.at<float>(y, x) <= options.open_floor_width_m / 2) continue;
+        blocked[i] = 1;
+        ++corridor;
+      }
+    }
+    result.corridor_area_m2 = static_cast<double>(corridor) * cell_area_m2;
+  }
+  // The robots' own paths, kept clear by path_clearance_m.
+  std::optional<cv::Mat> to_path;
+  if (!robot_paths.empty()) {
+    const std::vector<std::uint8_t> path_cells = detail::rasterised_paths(decluttered, robot_paths);
+    to_path = distance_to(decluttered, path_cells, false);
+    std::size_t near_path = 0;
+    for (int y = 0; y < decluttered.height; ++y) {
+      for (int x = 0; x < decluttered.width; ++x) {
+        near_path += is_free(decluttered.cells[decluttered.index(x, y)]) && to_path->at<float>(y, x) <= options.path_clearance_m;
+      }
+    }
+    result.path_area_m2 = static_cast<double>(near_path) * cell_area_m2;
+  } else {
+    result.notes.push_back("no robot paths: the floor the robots drive is not kept clear (give the poses)");
+  }
+
   // Centres: a pallet in any orientation with clearance around it. Cell distances are centre to
   // centre; a blocked cell's nearest corner can be up to half a cell diagonal closer.
   const double reach_m = options.clearance_m + options.pallet_half_diagonal_m();
+  const double path_reach_m = options.path_clearance_m + options.pallet_half_diagonal_m();
   const cv::Mat to_blocked = distance_to(decluttered, blocked, true);
   std::vector<std::uint8_t> centres(n, 0);
   bool any_centre = false;
   for (int y = 0; y < decluttered.height; ++y) {
     for (int x = 0; x < decluttered.width; ++x) {
-      if (to_blocked.at<float>(y, x) - M_SQRT1_2 * decluttered.resolution_m >= reach_m) {
+      if (to_path && to_path->at<float>(y, x) - half_cell_diagonal_m < path_reach_m) continue;
+      if (to_blocked.at<float>(y, x) - half_cell_diagonal_m >= reach_m) {
         centres[decluttered.index(x, y)] = 1;
         any_centre = true;
       }
@@ -223,6 +282,48 @@ StorageResult find_storage(const OccupancyGrid& decluttered, const std::optional
   for (int y = 0; y < decluttered.height; ++y) {
     for (int x = 0; x < decluttered.width; ++x) {
       if (to_centre.at<float>(y, x) <= options.pallet_half_diagonal_m()) storage_image.at<std::uint8_t>(y, x) = 255;
+    }
+  }
+
+  // Never blocks: the storage floor is cut into tiles of reachability_tile_m (per connected piece),
+  // taken from the largest piece down; a tile whose pallets would split the floor a robot can reach
+  // is left free (the tiles taken before it stand too).
+  const ReachabilityCheck reachability(decluttered, options.robot_radius_m, options.min_cut_off_area_m2);
+  {
+    cv::Mat piece_labels, piece_stats, piece_centroids;
+    const int pieces = cv::connectedComponentsWithStats(storage_image, piece_labels, piece_stats, piece_centroids, 8, CV_32S);
+    const int tile_cells = std::max(1, static_cast<int>(std::lround(options.reachability_tile_m / decluttered.resolution_m)));
+    std::map<std::tuple<int, int, int>, std::vector<std::size_t>> units;  // (piece, tile y, tile x) -> cells
+    for (int y = 0; y < decluttered.height; ++y) {
+      for (int x = 0; x < decluttered.width; ++x) {
+        const int piece = piece_labels.at<int>(y, x);
+        if (piece > 0) units[{piece, y / tile_cells, x / tile_cells}].push_back(decluttered.index(x, y));
+      }
+    }
+    std::vector<const std::pair<const std::tuple<int, int, int>, std::vector<std::size_t>>*> order;
+    for (const auto& unit : units) order.push_back(&unit);
+    std::stable_sort(order.begin(), order.end(), [&](const auto* a, const auto* b) {
+      return piece_stats.at<int>(std::get<0>(a->first), cv::CC_STAT_AREA) > piece_stats.at<int>(std::get<0>(b->first), cv::CC_STAT_AREA);
+    });
+    std::vector<std::uint8_t> taken(n, 0);
+    double dropped_m2 = 0;
+    for (const auto* unit : order) {
+      for (std::size_t i : unit->second) taken[i] = 1;
+      if (!reachability.change(taken).blocks()) continue;
+      for (std::size_t i : unit->second) taken[i] = 0;
+      ++result.tiles_dropped_for_reachability;
+      dropped_m2 += static_cast<double>(unit->second.size()) * cell_area_m2;
+    }
+    for (int y = 0; y < decluttered.height; ++y) {
+      for (int x = 0; x < decluttered.width; ++x) {
+        if (!taken[decluttered.index(x, y)]) storage_image.at<std::uint8_t>(y, x) = 0;
+      }
+    }
+    if (result.tiles_dropped_for_reachability > 0) {
+      char note[160];
+      std::snprintf(note, sizeof note, "%zu tiles (%.1f m2) left free: storing there would cut floor off from the rest",
+                    result.tiles_dropped_for_reachability, dropped_m2);
+      result.notes.push_back(note);
     }
   }
 
@@ -247,12 +348,15 @@ StorageResult find_storage(const OccupancyGrid& decluttered, const std::optional
     regions.push_back(std::move(region));
     kept[static_cast<std::size_t>(label)] = 1;
   }
+  std::stable_sort(regions.begin(), regions.end(), [](const StorageRegion& a, const StorageRegion& b) { return a.cells > b.cells; });
   for (int y = 0; y < decluttered.height; ++y) {
     for (int x = 0; x < decluttered.width; ++x) {
       result.storage[decluttered.index(x, y)] = kept[static_cast<std::size_t>(labels.at<int>(y, x))];
     }
   }
-  std::stable_sort(regions.begin(), regions.end(), [](const StorageRegion& a, const StorageRegion& b) { return a.cells > b.cells; });
+  const ReachabilityChange final_change = reachability.change(result.storage);
+  result.reachable_area_m2 = final_change.reachable_before_m2;
+  result.reachable_with_storage_m2 = final_change.reachable_after_m2;
   for (std::size_t i = 0; i < regions.size(); ++i) regions[i].id = static_cast<int>(i) + 1;
   result.regions = std::move(regions);
   std::size_t storage_cells = 0;

@@ -1,7 +1,12 @@
 #include "semmap/storage/storage_finder.hpp"
+#include "semmap/storage/reachability.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -66,8 +71,12 @@ TEST(Storage, AnEmptyHallIsStorageUpToTheClearanceFromItsWalls) {
   ASSERT_EQ(r.status, StorageStatus::kOk);
   ASSERT_EQ(r.regions.size(), 1u);
   EXPECT_FALSE(r.used_flow);
-  ASSERT_EQ(r.notes.size(), 1u);  // says that traversability alone was used
+  ASSERT_EQ(r.notes.size(), 2u);  // says that traversability alone was used, and that no paths were given
   EXPECT_NE(r.notes[0].find("no flow data"), std::string::npos);
+  EXPECT_NE(r.notes[1].find("no robot paths"), std::string::npos);
+  // No aisle: only the four corners, where no 4 m disc reaches (4 x (1 - pi / 4) x 2^2 = 3.4 m2).
+  EXPECT_LT(r.corridor_area_m2, 3.5);
+  EXPECT_EQ(r.tiles_dropped_for_reachability, 0u);
   // Every storage cell keeps the clearance from the walls (the cell's centre; cells are 0.1 m).
   EXPECT_GE(min_gap_m(g, r, [&](int x, int y) { return g.at(x, y) == OccupancyGrid::kOccupied; }),
             options.clearance_m - 0.05);
@@ -188,6 +197,17 @@ TEST(Storage, OptionsAreValidated) {
   o = {};
   o.clearance_m = INFINITY;
   EXPECT_EQ(o.Validate()->field, "clearance_m");
+  for (auto [field, set] : std::vector<std::pair<std::string, double StorageOptions::*>>{
+           {"open_floor_width_m", &StorageOptions::open_floor_width_m},
+           {"path_clearance_m", &StorageOptions::path_clearance_m},
+           {"robot_radius_m", &StorageOptions::robot_radius_m},
+           {"min_cut_off_area_m2", &StorageOptions::min_cut_off_area_m2}}) {
+    o = {};
+    o.*set = -1;
+    EXPECT_EQ(o.Validate()->field, field);
+    o.*set = NAN;
+    EXPECT_EQ(o.Validate()->field, field);
+  }
 }
 
 TEST(Storage, AnEmptyFlowMapIsNoFlowAndFarAwayInputsAreHarmless) {
@@ -195,7 +215,7 @@ TEST(Storage, AnEmptyFlowMapIsNoFlowAndFarAwayInputsAreHarmless) {
   FlowInput empty;
   const StorageResult r = find_storage(g, empty, {}, {});
   EXPECT_FALSE(r.used_flow);
-  EXPECT_NE(r.notes.back().find("no locations"), std::string::npos);
+  EXPECT_NE(r.notes.front().find("no locations"), std::string::npos);
   // A flow location and a pick-slot 1e12 m away touch no cell (and overflow nothing).
   FlowInput far;
   far.locations.push_back({{1e12, -1e12}, 1.0});
@@ -205,6 +225,86 @@ TEST(Storage, AnEmptyFlowMapIsNoFlowAndFarAwayInputsAreHarmless) {
   EXPECT_TRUE(f.used_flow);
   EXPECT_EQ(f.busy_area_m2, 0.0);
   EXPECT_NEAR(f.storage_area_m2, find_storage(g, std::nullopt, {}, {}).storage_area_m2, 1e-9);
+}
+
+// Issue 20: storage was suggested on the floor the robot itself drove. Its path along the hall's
+// middle keeps path_clearance_m (1 m) free either side; the rest of the hall stays storage.
+TEST(Storage, TheFloorARobotDroveIsKeptClear) {
+  const OccupancyGrid g = hall(20, 10);
+  const RobotPath path = {{1.0, 5.0}, {10.0, 5.0}, {19.0, 5.0}};
+  const StorageResult r = find_storage(g, std::nullopt, {}, {}, default_resource_limits(), {path});
+  const StorageResult without = find_storage(g, std::nullopt, {}, {});
+  ASSERT_FALSE(r.regions.empty());
+  double nearest_m = INFINITY;
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      if (!r.storage[g.index(x, y)]) continue;
+      const Eigen::Vector2d p = g.cell_centre_m(x, y);
+      const double along = std::clamp(p.x(), 1.0, 19.0);
+      nearest_m = std::min(nearest_m, (p - Eigen::Vector2d(along, 5.0)).norm());
+    }
+  }
+  EXPECT_GE(nearest_m, 1.0);  // the footprint's cells (centres) keep the 1 m
+  EXPECT_LT(nearest_m, 1.2);  // ... and no more than a cell or two beyond it
+  // 2 m of the hall's 9.8 m height given up along its length (less round the path's ends).
+  EXPECT_NEAR(r.path_area_m2, 2.1 * 18 + M_PI, 1.5);
+  EXPECT_LT(r.storage_area_m2, without.storage_area_m2 - 30);
+  EXPECT_NE(r.notes.front().find("no flow data"), std::string::npos);  // and no "no robot paths"
+  for (const std::string& note : r.notes) EXPECT_EQ(note.find("no robot paths"), std::string::npos) << note;
+}
+
+// An aisle 3.3 m wide fits a pallet with its clearance (2.44 m) but is for traffic: narrower than
+// open_floor_width_m (4 m), so no storage; with the rule off, storage runs along its middle.
+TEST(Storage, AnAisleNarrowerThanOpenFloorIsKeptClear) {
+  const OccupancyGrid g = hall(30, 3.5);
+  const StorageResult r = find_storage(g, std::nullopt, {}, {});
+  EXPECT_EQ(r.storage_area_m2, 0.0);
+  EXPECT_NEAR(r.corridor_area_m2, 29.8 * 3.3, 0.5);
+  StorageOptions off;
+  off.open_floor_width_m = 0;
+  EXPECT_GT(find_storage(g, std::nullopt, {}, off).storage_area_m2, 10.0);
+}
+
+// Two rooms joined by a passage wide enough for a pallet with clearance (the aisle rule off), people
+// busy in the middle of each room: storage in the passage would cut one room's floor off from the
+// other's, so the region holding it is dropped. With the check off (no part ever counts), the
+// passage holds storage.
+TEST(Storage, StorageNeverCutsOffFloorARobotCouldReach) {
+  OccupancyGrid g = hall(26, 10);
+  for (int x = 100; x <= 160; ++x) {  // walls between x = 10 and 16 m but for a 2.8 m passage
+    for (int y = 1; y < g.height - 1; ++y) {
+      if (y < 36 || y > 63) g.at(x, y) = OccupancyGrid::kOccupied;
+    }
+  }
+  FlowInput flow;  // people all over each room's middle
+  for (double x : {2.5, 3.5, 4.5, 5.5, 6.5, 7.5, 18.5, 19.5, 20.5, 21.5, 22.5, 23.5}) {
+    for (double y = 2.5; y < 8; y += 1.0) flow.locations.push_back({{x, y}, 0.01});
+  }
+  StorageOptions options;
+  options.open_floor_width_m = 0;
+  options.busy_share = 1.0;
+  const auto passage_storage = [&](const StorageResult& r) {
+    std::size_t cells = 0;
+    for (int y = 0; y < g.height; ++y) {
+      for (int x = 101; x < 160; ++x) cells += r.storage[g.index(x, y)];
+    }
+    return cells;
+  };
+  const StorageResult r = find_storage(g, flow, {}, options);
+  EXPECT_GE(r.tiles_dropped_for_reachability, 1u);
+  EXPECT_EQ(passage_storage(r), 0u);
+  // The suggestion as it stands splits nothing, and the robot keeps the rooms' middles.
+  const ReachabilityChange change = ReachabilityCheck(g, options.robot_radius_m, options.min_cut_off_area_m2).change(r.storage);
+  EXPECT_FALSE(change.blocks());
+  EXPECT_NEAR(r.reachable_with_storage_m2, change.reachable_after_m2, 1e-9);
+  EXPECT_GT(r.reachable_with_storage_m2, 2 * 30.0);
+
+  StorageOptions unchecked = options;
+  unchecked.min_cut_off_area_m2 = 1e9;
+  const StorageResult blocking = find_storage(g, flow, {}, unchecked);
+  EXPECT_EQ(blocking.tiles_dropped_for_reachability, 0u);
+  EXPECT_GT(passage_storage(blocking), 100u);
+  EXPECT_TRUE(ReachabilityCheck(g, options.robot_radius_m, 1.0).change(blocking.storage).blocks());
 }
 
 }  // namespace

@@ -24,7 +24,8 @@ TEST(StorageOutput, FilesHoldTheRegionsAndTheMaskReadsBackAsTheStorageCells) {
   for (int x = 0; x < g.width; ++x) g.at(x, 30) = OccupancyGrid::kOccupied;  // a wall splits it in two
   FlowInput flow;
   flow.locations.push_back({{-2.5, 2.5}, 0.5});  // in a corner: it splits no region
-  const StorageOptions options;
+  StorageOptions options;
+  options.open_floor_width_m = 0;  // the halves are 3 m: aisles by the default rule
   const StorageResult r = find_storage(g, flow, {}, options);
   ASSERT_EQ(r.regions.size(), 2u);
 

@@ -4,11 +4,14 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "semmap/core/map_server.hpp"
 #include "semmap/core/people_tracks.hpp"
+#include "semmap/core/tum.hpp"
+#include "semmap/storage/storage_finder.hpp"
 #include "semmap/storage/storage_evaluation.hpp"
 #include "tool.hpp"
 
@@ -16,8 +19,10 @@ namespace semmap::tools {
 namespace {
 
 struct EvalStorageArgs {
-  std::string storage_yaml, truth_dir, tracks_csv;
+  std::string storage_yaml, truth_dir, tracks_csv, poses_tum;
   double flow_halfwidth_m = 0.5;
+  double path_distance_m = 1.0;
+  double robot_radius_m = storage::StorageOptions{}.robot_radius_m;
   bool json = false;
 };
 
@@ -35,6 +40,13 @@ int run_eval_storage(const EvalStorageArgs& args) {
   for (const PersonObservation& o : read_thor_csv(args.tracks_csv)) people_m.emplace_back(o.x_m, o.y_m);
   const storage::StorageEvaluation e =
       storage::evaluate_storage(storage_mask, truth, structure, goods, clutter, people_m, args.flow_halfwidth_m);
+  std::vector<std::vector<Eigen::Vector2d>> paths;
+  if (!args.poses_tum.empty()) {
+    paths.emplace_back();
+    for (const PoseStamped& pose : read_tum(args.poses_tum)) paths.back().push_back(pose.T_frame_body.translation().head<2>());
+  }
+  const storage::StorageBlockingEvaluation b =
+      storage::evaluate_storage_blocking(storage_mask, truth, paths, args.path_distance_m, args.robot_radius_m);
   const double a = e.cell_area_m2;
   if (args.json) {
     nlohmann::ordered_json j;
@@ -47,6 +59,10 @@ int run_eval_storage(const EvalStorageArgs& args) {
     j["min_distance_to_flow_m"] = std::isfinite(e.min_distance_to_flow_m) ? nlohmann::json(e.min_distance_to_flow_m) : nlohmann::json();
     j["min_distance_to_structure_m"] =
         std::isfinite(e.min_distance_to_structure_m) ? nlohmann::json(e.min_distance_to_structure_m) : nlohmann::json();
+    j["near_path_m2"] = paths.empty() ? nlohmann::json() : nlohmann::json(b.near_path_m2);
+    j["reachable_m2"] = b.reachability.reachable_before_m2;
+    j["reachable_with_storage_m2"] = b.reachability.reachable_after_m2;
+    j["cut_off_m2"] = b.reachability.cut_off_m2;
     std::printf("%s\n", j.dump().c_str());
     return 0;
   }
@@ -56,6 +72,9 @@ int run_eval_storage(const EvalStorageArgs& args) {
               e.unknown_in_truth * a);
   std::printf("free and quiet: %.1f %%; nearest walked cell %.2f m, nearest structure %.2f m\n",
               100.0 * e.free_and_quiet_share(), e.min_distance_to_flow_m, e.min_distance_to_structure_m);
+  if (!paths.empty()) std::printf("within %.2f m of the driven path: %.2f m2\n", args.path_distance_m, b.near_path_m2);
+  std::printf("reachable by a robot of %.2f m radius: %.1f m2, %.1f m2 with the storage; cut off %.2f m2\n", args.robot_radius_m,
+              b.reachability.reachable_before_m2, b.reachability.reachable_after_m2, b.reachability.cut_off_m2);
   return 0;
 }
 
@@ -70,6 +89,10 @@ Tool add_eval_storage(CLI::App& app) {
       ->required();
   command->add_option("--flow-halfwidth", args->flow_halfwidth_m, "floor this close to a walker's position counts as walked on, m")
       ->capture_default_str();
+  command->add_option("--poses", args->poses_tum, "the robot's true poses (the simulator's poses.tum): storage near its path");
+  command->add_option("--path-distance", args->path_distance_m, "storage this close to the driven path counts, m")
+      ->capture_default_str();
+  command->add_option("--robot-radius", args->robot_radius_m, "the reachability check's disc robot, m")->capture_default_str();
   command->add_flag("--json", args->json, "one JSON object");
   return {command, [=] { return run_eval_storage(*args); }};
 }

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "semmap/core/occupancy_grid.hpp"
+#include "semmap/storage/reachability.hpp"
 
 namespace semmap::storage {
 
@@ -35,5 +36,18 @@ StorageEvaluation evaluate_storage(const OccupancyGrid& storage, const Occupancy
                                    const OccupancyGrid& structure, const OccupancyGrid& rack_goods,
                                    const OccupancyGrid& clutter,
                                    const std::vector<Eigen::Vector2d>& people_m, double flow_halfwidth_m = 0.5);
+
+// Whether storage blocks the robots: storage near the paths they drove, and floor it cuts off.
+struct StorageBlockingEvaluation {
+  double near_path_m2 = 0.0;        // storage within path_distance_m of a driven path
+  ReachabilityChange reachability;  // on the truth map, the storage cells as obstacles
+};
+
+// storage: cells >= 65 are storage, in the truth's frame. truth_map: the simulator's map.yaml.
+// paths: the robots' true positions in order (poses.tum). Throws std::invalid_argument for a
+// negative or non-finite distance or radius.
+StorageBlockingEvaluation evaluate_storage_blocking(const OccupancyGrid& storage, const OccupancyGrid& truth_map,
+                                                    const std::vector<std::vector<Eigen::Vector2d>>& paths,
+                                                    double path_distance_m, double robot_radius_m, double min_part_m2 = 1.0);
 
 }  // namespace semmap::storage
