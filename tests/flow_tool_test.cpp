@@ -62,6 +62,54 @@ TEST(FlowTool, TwoWayCorridor) {
   fs::remove_all(dir);
 }
 
+// A detector's output, no identities: walkers crossing a 12 x 2 m corridor eastwards at 1.2 m/s,
+// one every 2 s, seen at 10 Hz with 3 cm of noise. semmap flow tracks them and maps the flow east.
+std::string detections_csv(bool simulator_header) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.03);
+  std::uniform_real_distribution<double> lane(0.3, 1.7);
+  std::ostringstream out;
+  if (simulator_header) out << "t,robot_id,x,y,true_positive,person_id\n";
+  std::vector<double> lanes;
+  for (int w = 0; w < 40; ++w) lanes.push_back(lane(rng));
+  for (int k = 0; k < 900; ++k) {
+    const double t = 0.1 * k;
+    for (int w = 0; w < 40; ++w) {
+      const double x = 1.2 * (t - 2.0 * w);
+      if (x < 0 || x > 12) continue;
+      out << t << (simulator_header ? ",robot1," : ",") << x + noise(rng) << "," << lanes[w] + noise(rng)
+          << (simulator_header ? ",1," + std::to_string(w) : "") << "\n";
+    }
+  }
+  return out.str();
+}
+
+TEST(FlowTool, DetectionsAreTrackedIntoAFlowMap) {
+  const std::string dir = make_temp_dir("flow_tool_detections");
+  for (bool header : {false, true}) {
+    write_file(dir + "/detections.csv", detections_csv(header));
+    const ToolRun run = run_semmap({"flow", dir + "/detections.csv", "--out", dir + "/cliff.csv"}, dir);
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_NE(run.out.find("tracked from"), std::string::npos) << run.out;
+    EXPECT_NE(run.out.find("of 1 detector in"), std::string::npos) << run.out;
+    const flow::CliffMap map = flow::read_cliff_csv(dir + "/cliff.csv");
+    std::size_t inner = 0;
+    for (const flow::CliffLocation& l : map.locations) {
+      if (l.position_m.x() < 2 || l.position_m.x() > 10 || l.position_m.y() < 0.5 || l.position_m.y() > 1.5) continue;
+      if (l.components.empty()) continue;
+      ++inner;
+      EXPECT_LT(angle_deg(l.strongest()->heading_rad, 0.0), 10.0) << l.position_m.transpose();
+      EXPECT_NEAR(l.strongest()->speed_mps, 1.2, 0.15) << l.position_m.transpose();
+    }
+    EXPECT_GE(inner, 20u) << run.out;
+  }
+  write_file(dir + "/bad_detections.csv", "t,x,y\n0,1,2\n0.1,1\n");
+  const ToolRun bad = run_semmap({"flow", dir + "/bad_detections.csv", "--out", dir + "/o.csv"}, dir);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("bad_detections.csv:3: expected 3 comma-separated values, got 2"), std::string::npos) << bad.err;
+  fs::remove_all(dir);
+}
+
 TEST(FlowTool, BadInputIsNamed) {
   const std::string dir = make_temp_dir("flow_tool_bad");
   auto flow_err = [&](const std::vector<std::string>& args, int code) {
