@@ -15,7 +15,8 @@ semmap_target_defaults(semmap-launch)
 add_executable(semmap src/semmap_main.cpp
   src/tools/synth_scans.cpp src/tools/info.cpp src/tools/simulate.cpp src/tools/map.cpp
   src/tools/register.cpp src/tools/optimize.cpp src/tools/occupancy.cpp src/tools/shelves.cpp src/tools/eval_shelves.cpp src/tools/eval_trajectory.cpp
-  src/tools/eval_storage.cpp src/tools/declutter.cpp src/tools/eval_declutter.cpp src/tools/flow.cpp src/tools/storage.cpp src/tools/places.cpp)
+  src/tools/eval_storage.cpp src/tools/declutter.cpp src/tools/eval_declutter.cpp src/tools/flow.cpp src/tools/storage.cpp src/tools/places.cpp
+  src/tools/generate_world.cpp)
 target_include_directories(semmap PRIVATE src)
 target_link_libraries(semmap PRIVATE semmap::core semmap::sim semmap::registration semmap::pose_graph semmap::mapping semmap::occupancy semmap::shelves semmap::storage semmap::places semmap::declutter CLI11::CLI11
   semmap::flow

@@ -679,5 +679,27 @@ TEST(OfflineToolsOutputs, LimitsFileIsStrictAndApplies) {
   fs::remove_all(dir);
 }
 
+
+// semmap generate-world as a user runs it: a world file that semmap simulate takes, the same bytes
+// for the same seed, and a bad kind refused.
+TEST(OfflineToolsGenerateWorld, WritesAWorldTheSimulatorRuns) {
+  const std::string dir = make_temp_dir("generate_world");
+  const ToolRun run = run_semmap({"generate-world", "--seed", "2", "--kind", "two-halls", "--out", dir + "/w.yaml",
+                                  "--png", dir + "/w.png"}, dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("generated_two-halls_2: 2 halls"), std::string::npos) << run.out;
+  const ToolRun again = run_semmap({"generate-world", "--seed", "2", "--kind", "two-halls", "--out", dir + "/w2.yaml"}, dir);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(read_file(dir + "/w.yaml"), read_file(dir + "/w2.yaml"));
+  EXPECT_EQ(read_file(dir + "/w.png").substr(1, 3), "PNG");
+  const ToolRun sim = run_semmap({"simulate", "--world", dir + "/w.yaml", "--out", dir + "/sim", "--ground-truth-only"}, dir);
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/sim/ground_truth/pick_slots.json")) << sim.out;
+  const ToolRun bad = run_semmap({"generate-world", "--kind", "wide", "--out", dir + "/x.yaml"}, dir);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--kind"), std::string::npos) << bad.err;
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace semmap::testing

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
       semmap::tools::add_synth_scans(app),
       semmap::tools::add_info(app),
       semmap::tools::add_simulate(app),
+      semmap::tools::add_generate_world(app),
       semmap::tools::add_map(app),
       semmap::tools::add_register(app),
       semmap::tools::add_optimize(app),

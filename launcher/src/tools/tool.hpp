@@ -23,6 +23,7 @@ ResourceLimits& cli_limits();
 Tool add_synth_scans(CLI::App& app);
 Tool add_info(CLI::App& app);
 Tool add_simulate(CLI::App& app);
+Tool add_generate_world(CLI::App& app);
 Tool add_map(CLI::App& app);
 Tool add_register(CLI::App& app);
 Tool add_optimize(CLI::App& app);
