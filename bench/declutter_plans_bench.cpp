@@ -13,7 +13,8 @@
 //
 //   declutter_plans_bench [--plans DIR] [--rose-dir CHECKOUT] [--images DIR] [--only NAME]
 //
-// --rose-dir: a checkout of tkucner/rose (without it only semmap runs). Times: semmap's
+// --rose-dir: a checkout of tkucner/rose (without it only semmap runs); --peer-threshold auto (its
+// mixture, the default) or a value (its simple_filter_map, as its ROSE.py applies 0.18). Times: semmap's
 // declutter() call; the original's CPU time from constructing its FFTStructureExtraction to its
 // histogram_filtering() (image reading and writing excluded for both).
 
@@ -71,13 +72,13 @@ struct PeerRun {
   bool ok = false;
 };
 
-PeerRun run_original(const std::string& rose_dir, const OccupancyGrid& input, const fs::path& work) {
+PeerRun run_original(const std::string& rose_dir, const std::string& threshold, const OccupancyGrid& input, const fs::path& work) {
   PeerRun run;
   const fs::path in = work / "input.png", out = work / "output.png", log = work / "peer.txt";
   cv::imwrite(in.string(), to_image(input));
   fs::remove(out);
   const std::string command = std::string("/usr/bin/python3 ") + SEMMAP_SOURCE_DIR + "/bench/peers/rose_original.py --rose-dir '" +
-                              rose_dir + "' '" + in.string() + "' '" + out.string() + "' > '" + log.string() + "' 2>&1";
+                              rose_dir + "' --threshold " + threshold + " '" + in.string() + "' '" + out.string() + "' > '" + log.string() + "' 2>&1";
   const int status = std::system(command.c_str());
   std::ifstream text(log);
   std::stringstream lines;
@@ -110,7 +111,7 @@ double minimum(const std::vector<double>& v) { return v.empty() ? NAN : *std::mi
 std::string cell(double share, bool has) {
   char text[32];
   if (!has) return "-";
-  std::snprintf(text, sizeof text, "%.2f", share);
+  std::snprintf(text, sizeof text, "%.3f", share);
   return text;
 }
 
@@ -119,7 +120,7 @@ std::string cell(double share, bool has) {
 int main(int argc, char** argv) {
   CLI::App app{"ROSE on real floor plans, empty and furnished: semmap beside the original (docs/performance.md)"};
   std::string plans_dir = std::string(SEMMAP_SOURCE_DIR) + "/../shared/data/maps/furnished_plans";
-  std::string rose_dir, images_dir, only;
+  std::string rose_dir, images_dir, only, peer_threshold = "auto";
   double occupied_below = 0.35;
   std::size_t min_clutter = 200;
   bool diagnose = false;
@@ -128,6 +129,8 @@ int main(int argc, char** argv) {
   double band_half_width = -1;
   app.add_option("--plans", plans_dir, "folder of NAME.png + NAME_furnitures.png")->capture_default_str();
   app.add_option("--rose-dir", rose_dir, "checkout of github.com/tkucner/rose (the peer; without it only semmap runs)");
+  app.add_option("--peer-threshold", peer_threshold, "the original's threshold: auto (its mixture) or a value (its simple_filter_map)")
+      ->capture_default_str();
   app.add_option("--images", images_dir, "write NAME_semmap_removed.png (and NAME_original.png) here");
   app.add_option("--only", only, "one plan");
   app.add_option("--occupied-below", occupied_below, "grey (0..1) below which a plan's pixel is occupied")->capture_default_str();
@@ -209,7 +212,7 @@ int main(int argc, char** argv) {
       fs::remove_all(tmp);
     }
     if (!rose_dir.empty()) {
-      const PeerRun peer = run_original(rose_dir, input, work);
+      const PeerRun peer = run_original(rose_dir, peer_threshold, input, work);
       if (!peer.ok) {
         std::printf(" failed: %s |\n", peer.summary.c_str());
         continue;
@@ -221,9 +224,9 @@ int main(int argc, char** argv) {
           e.clutter_removed_share() < p.clutter_removed_share()) {
         ++below_both;
       }
-      const std::string peer_threshold = json_field(peer.summary, "threshold");
+      const std::string threshold_used = json_field(peer.summary, "threshold");
       std::printf(" %s / %s | %.6s | %s | %.1f |", cell(p.structure_kept_share(), true).c_str(),
-                  cell(p.clutter_removed_share(), has_clutter).c_str(), peer_threshold.c_str(),
+                  cell(p.clutter_removed_share(), has_clutter).c_str(), threshold_used.c_str(),
                   json_field(peer.summary, "directions").c_str(), std::atof(json_field(peer.summary, "cpu_s").c_str()));
       if (!images_dir.empty()) fs::copy_file(work / "output.png", fs::path(images_dir) / (name + "_original.png"), fs::copy_options::overwrite_existing);
     }

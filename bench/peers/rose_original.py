@@ -1,9 +1,11 @@
 #!/usr/bin/python3
-"""Runs the original ROSE (github.com/tkucner/rose, Python) on one map image: its automatic
-(Gaussian-mixture) threshold, as its histogram_filtering() applies it, with the Orkla
-configuration semmap's defaults follow (peak_height 0.05, smoothing on, sigma 0.5).
+"""Runs the original ROSE (github.com/tkucner/rose, Python) on one map image, with the peak
+settings of its Orkla configuration (peak_height 0.05, smoothing on, sigma 0.5) and either its
+automatic (Gaussian-mixture) threshold, as its histogram_filtering() applies it (--threshold auto,
+the default), or a fixed threshold on the normalised score, as its ROSE.py applies the Orkla
+filter_level 0.18 through simple_filter_map() (--threshold 0.18).
 
-  rose_original.py --rose-dir CHECKOUT IN.png OUT.png
+  rose_original.py --rose-dir CHECKOUT [--threshold auto|VALUE] IN.png OUT.png
 
 IN.png: black = occupied (the original binarises by Yen's threshold; on a two-level image that is
 the same split). OUT.png: the original's analysed map cropped to IN's size, occupied = black.
@@ -20,6 +22,7 @@ import types
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--rose-dir", required=True, help="checkout of github.com/tkucner/rose")
+parser.add_argument("--threshold", default="auto", help="auto (histogram_filtering) or a fixed value (simple_filter_map)")
 parser.add_argument("input")
 parser.add_argument("output")
 args = parser.parse_args()
@@ -45,10 +48,14 @@ rose.process_map()
 if len(rose.comp) == 0:
     out = rose.binary_map.copy()  # no direction: the original has no score, nothing is removed
     threshold = None
-else:
+elif args.threshold == "auto":
     rose.histogram_filtering()
     out = rose.analysed_map
     threshold = float(rose.quality_threshold)
+else:
+    threshold = float(args.threshold)
+    rose.simple_filter_map(threshold)
+    out = rose.analysed_map
 seconds = time.process_time() - start
 h, w = grid_map.shape[:2]
 io.imsave(args.output, np.where(out[:h, :w], 0, 255).astype(np.uint8), check_contrast=False)

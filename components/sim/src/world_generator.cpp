@@ -239,7 +239,7 @@ World two_halls(Draw& draw, const WorldGeneratorOptions& o) {
   const double door_w = 4.0;
   double x = 0;
   std::vector<double> aisles[2];
-  double x_back[2], x_front[2];
+  double x_back[2] = {0, 0}, x_front[2] = {0, 0};
   for (int h = 0; h < 2; ++h) {
     const double back = draw.uniform(3.5, 5.0), length = draw.uniform(20.0, 35.0), front = draw.uniform(6.0, 9.0);
     const std::string name = h == 0 ? "hall_a" : "hall_b";
@@ -363,7 +363,7 @@ namespace {
 
 std::string number(double v) {
   char text[32];
-  std::snprintf(text, sizeof text, "%.6g", std::abs(v) < 5e-7 ? 0.0 : v);
+  std::snprintf(text, sizeof text, "%.10g", std::abs(v) < 5e-11 ? 0.0 : v);
   return text;
 }
 

@@ -54,8 +54,12 @@ TEST(WorldGenerator, EveryWorldIsValidAndItsRouteServesEveryOpenFace) {
       EXPECT_GT(w.people.count, 0);
       for (const RackLane& rack : back.racks) {
         const double half = rack.depth_m() / 2;
-        if (rack.double_sided || rack.open_side == "left") EXPECT_LT(open_face_to_route_m(rack, back.route_m, half), 2.5) << rack.name;
-        if (rack.double_sided || rack.open_side == "right") EXPECT_LT(open_face_to_route_m(rack, back.route_m, -half), 2.5) << rack.name;
+        if (rack.double_sided || rack.open_side == "left") {
+          EXPECT_LT(open_face_to_route_m(rack, back.route_m, half), 2.5) << rack.name;
+        }
+        if (rack.double_sided || rack.open_side == "right") {
+          EXPECT_LT(open_face_to_route_m(rack, back.route_m, -half), 2.5) << rack.name;
+        }
       }
     }
   }

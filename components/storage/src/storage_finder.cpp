@@ -29,7 +29,9 @@ std::optional<OptionError> StorageOptions::Validate() const {
   if (auto e = require_non_negative("path_clearance_m", path_clearance_m)) return e;
   if (auto e = require_non_negative("robot_radius_m", robot_radius_m)) return e;
   if (auto e = require_non_negative("min_cut_off_area_m2", min_cut_off_area_m2)) return e;
-  if (auto e = require_positive("reachability_tile_m", reachability_tile_m)) return e;
+  if (reachability_tile_m < 1.0) {
+    return OptionError{"reachability_tile_m", "must be >= 1 m (got " + std::to_string(reachability_tile_m) + "): each tile is a full-map check"};
+  }
   const std::pair<const char*, double> lengths[] = {{"pallet_length_m", pallet_length_m},
                                                     {"pallet_width_m", pallet_width_m},
                                                     {"clearance_m", clearance_m},
@@ -226,7 +228,8 @@ StorageResult find_storage(const OccupancyGrid& decluttered, const std::optional
     std::vector<std::uint8_t> disc_centres(n, 0);
     for (int y = 0; y < decluttered.height; ++y) {
       for (int x = 0; x < decluttered.width; ++x) {
-        disc_centres[decluttered.index(x, y)] = to_structure.at<float>(y, x) >= options.open_floor_width_m / 2;
+        // Centre-to-centre distances: a cell's free reach is half a cell less.
+        disc_centres[decluttered.index(x, y)] = to_structure.at<float>(y, x) - 0.5 * decluttered.resolution_m >= options.open_floor_width_m / 2;
       }
     }
     const cv::Mat to_disc_centre = distance_to(decluttered, disc_centres, false);
@@ -275,6 +278,8 @@ StorageResult find_storage(const OccupancyGrid& decluttered, const std::optional
   }
   if (!any_centre) {
     result.notes.push_back("no free place fits a pallet with the clearance asked for");
+    result.reachable_area_m2 = result.reachable_with_storage_m2 =
+        ReachabilityCheck(decluttered, options.robot_radius_m, options.min_cut_off_area_m2).change(std::vector<std::uint8_t>(n, 0)).reachable_before_m2;
     return result;
   }
   const cv::Mat to_centre = distance_to(decluttered, centres, false);
@@ -291,8 +296,10 @@ StorageResult find_storage(const OccupancyGrid& decluttered, const std::optional
   const ReachabilityCheck reachability(decluttered, options.robot_radius_m, options.min_cut_off_area_m2);
   {
     cv::Mat piece_labels, piece_stats, piece_centroids;
-    const int pieces = cv::connectedComponentsWithStats(storage_image, piece_labels, piece_stats, piece_centroids, 8, CV_32S);
-    const int tile_cells = std::max(1, static_cast<int>(std::lround(options.reachability_tile_m / decluttered.resolution_m)));
+    cv::connectedComponentsWithStats(storage_image, piece_labels, piece_stats, piece_centroids, 8, CV_32S);
+    const double tile_cells_d = std::clamp(options.reachability_tile_m / decluttered.resolution_m, 1.0,
+                                           static_cast<double>(std::max(decluttered.width, decluttered.height)));
+    const int tile_cells = static_cast<int>(std::lround(tile_cells_d));
     std::map<std::tuple<int, int, int>, std::vector<std::size_t>> units;  // (piece, tile y, tile x) -> cells
     for (int y = 0; y < decluttered.height; ++y) {
       for (int x = 0; x < decluttered.width; ++x) {
@@ -314,9 +321,26 @@ StorageResult find_storage(const OccupancyGrid& decluttered, const std::optional
       ++result.tiles_dropped_for_reachability;
       dropped_m2 += static_cast<double>(unit->second.size()) * cell_area_m2;
     }
+    // What is left must still hold whole pallets: keep the centres whose footprint lies in taken
+    // tiles only, and their footprints (a tile left free can leave a strip of a neighbour's
+    // footprint behind, too narrow for a pallet).
+    std::vector<std::uint8_t> untaken(n, 0);
+    for (std::size_t i = 0; i < n; ++i) untaken[i] = taken[i] ? 0 : 1;
+    const cv::Mat to_untaken = distance_to(decluttered, untaken, false);
+    std::vector<std::uint8_t> whole(n, 0);
+    bool any_whole = false;
     for (int y = 0; y < decluttered.height; ++y) {
       for (int x = 0; x < decluttered.width; ++x) {
-        if (!taken[decluttered.index(x, y)]) storage_image.at<std::uint8_t>(y, x) = 0;
+        const std::size_t i = decluttered.index(x, y);
+        whole[i] = centres[i] && to_untaken.at<float>(y, x) > options.pallet_half_diagonal_m();
+        any_whole = any_whole || whole[i];
+      }
+    }
+    const cv::Mat to_whole = distance_to(decluttered, whole, false);
+    for (int y = 0; y < decluttered.height; ++y) {
+      for (int x = 0; x < decluttered.width; ++x) {
+        const bool keep = any_whole && to_whole.at<float>(y, x) <= options.pallet_half_diagonal_m();
+        storage_image.at<std::uint8_t>(y, x) = keep ? 255 : 0;
       }
     }
     if (result.tiles_dropped_for_reachability > 0) {

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "semmap/core/bounded_file.hpp"
 #include "semmap/core/map_server.hpp"
@@ -27,16 +29,30 @@ struct FlowArgs {
 };
 
 // A THÖR CSV starts with its header or with a row of 6 values; anything else is taken for detections.
+// Fields are compared trimmed, as the THÖR reader trims them.
 bool looks_like_thor(const std::string& text) {
   std::size_t begin = 0;
   while (begin < text.size()) {
     std::size_t end = text.find('\n', begin);
     if (end == std::string::npos) end = text.size();
-    std::string line = text.substr(begin, end - begin);
-    while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+    const std::string line = text.substr(begin, end - begin);
     begin = end + 1;
-    if (line.empty()) continue;
-    return line == "t,id,x,y,speed,heading" || (std::count(line.begin(), line.end(), ',') == 5 && line.find("t,") != 0);
+    std::vector<std::string> fields;
+    for (std::size_t from = 0;;) {
+      const std::size_t comma = line.find(',', from);
+      std::string field = line.substr(from, comma == std::string::npos ? std::string::npos : comma - from);
+      field.erase(0, field.find_first_not_of(" \t\r"));
+      field.erase(field.find_last_not_of(" \t\r") + 1);
+      fields.push_back(field);
+      if (comma == std::string::npos) break;
+      from = comma + 1;
+    }
+    if (fields.size() == 1 && fields[0].empty()) continue;  // a blank line
+    if (fields.size() != 6) return false;
+    const char* const thor[6] = {"t", "id", "x", "y", "speed", "heading"};
+    bool header = true;
+    for (int i = 0; i < 6; ++i) header = header && fields[static_cast<std::size_t>(i)] == thor[i];
+    return header || fields[0] != "t";  // 6 values, or a header of 6 columns that is not a detections header
   }
   return true;
 }

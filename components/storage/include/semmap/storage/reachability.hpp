@@ -34,7 +34,7 @@ class ReachabilityCheck {
   ReachabilityChange change(const std::vector<std::uint8_t>& added_obstacles) const;
 
  private:
-  const OccupancyGrid& map_;
+  OccupancyGrid map_;  // a copy: the check may outlive the caller's grid
   double robot_radius_m_, min_part_m2_;
   std::vector<int> piece_;  // per cell: 0 where a robot centre cannot stand, else its piece (1-based)
   std::size_t standable_cells_ = 0;
