@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <map>
+#include <stdexcept>
 
 namespace semmap::flow {
 
 TrackedDetections track_detections(const std::vector<PersonDetection>& detections, const TrackerOptions& options) {
+  // Refused with or without detections (the trackers below are made per robot).
+  if (const auto e = options.Validate()) throw std::invalid_argument("TrackerOptions." + e->field + " " + e->rule);
   TrackedDetections out;
   std::map<std::string, std::vector<const PersonDetection*>> by_robot;  // robot_id order: reproducible ids
   for (const PersonDetection& d : detections) by_robot[d.robot_id].push_back(&d);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <set>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -50,6 +51,13 @@ TEST(TrackDetections, RowsOutOfOrderAreSortedAndCounted) {
   EXPECT_EQ(tracked.rows_reordered, 1u);
   EXPECT_EQ(tracked.stats.scans_out_of_order, 0u);
   EXPECT_EQ(tracked.observations.size(), track_detections(two_detectors()).observations.size());
+}
+
+TEST(TrackDetections, BadTrackerOptionsAreRefusedEvenWithoutDetections) {
+  TrackerOptions options;
+  options.gate_m = -1;
+  EXPECT_THROW(track_detections({}, options), std::invalid_argument);
+  EXPECT_THROW(track_detections(two_detectors(), options), std::invalid_argument);
 }
 
 }  // namespace

@@ -13,7 +13,7 @@ constexpr double kDeg = M_PI / 180.0;
 
 class Draw {
  public:
-  explicit Draw(std::uint32_t seed) : rng_(seed) {}
+  explicit Draw(std::seed_seq& sequence) : rng_(sequence) {}
   double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
   int integer(int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng_); }
   bool chance(double p) { return uniform(0, 1) < p; }
@@ -334,14 +334,16 @@ const char* to_string(WorldKind kind) {
 }
 
 World generate_world(const WorldGeneratorOptions& options) {
-  // The kind is mixed into the seed, so seed N of two kinds are unrelated draws.
-  Draw draw(options.seed * 4u + static_cast<std::uint32_t>(options.kind) + 1u);
+  // The kind is mixed into the seed (as a second word of the seed sequence, so no two seeds or
+  // kinds share a draw), and seed N of two kinds are unrelated draws.
+  std::seed_seq sequence{options.seed, static_cast<std::uint32_t>(options.kind) + 1u};
+  Draw draw(sequence);
   World w = options.kind == WorldKind::kNarrow ? narrow(draw, options)
           : options.kind == WorldKind::kMixed  ? mixed(draw, options)
           : options.kind == WorldKind::kOpen   ? open_hall(draw, options)
                                                : two_halls(draw, options);
   w.name = std::string("generated_") + to_string(options.kind) + "_" + std::to_string(options.seed);
-  w.seed = options.seed + 1000u;
+  w.seed = options.seed ^ 0x5eed5eedu;  // the simulator's own draws (pallets, people), apart from the layout's
   for (const RackLane& rack : w.racks) {
     if (auto e = rack.Validate(w.pallet)) throw std::logic_error("generate_world: rack " + rack.name + ": " + e->field + " " + e->rule);
   }
