@@ -17,7 +17,9 @@ namespace fs = std::filesystem;
 class LaunchConfigTest : public ::testing::Test {
  protected:
   std::string write(const std::string& yaml) {
-    const fs::path path = fs::temp_directory_path() / ("semmap_launch_config_" + std::to_string(counter_++) + ".yaml");
+    // The process id in the name: ctest runs each case in its own process, at the same time.
+    const fs::path path = fs::temp_directory_path() / ("semmap_launch_config_" + std::to_string(::getpid()) + "_" +
+                                                       std::to_string(counter_++) + ".yaml");
     std::ofstream(path) << yaml;
     paths_.push_back(path);
     return path.string();
