@@ -8,36 +8,14 @@
 #include "semmap/core/text_fields.hpp"
 
 namespace semmap {
-namespace {
-
-std::vector<std::string_view> split_commas(std::string_view line) {
-  std::vector<std::string_view> fields;
-  for (std::size_t begin = 0;;) {
-    const std::size_t comma = line.find(',', begin);
-    fields.push_back(text::trim(line.substr(begin, comma == std::string_view::npos ? std::string_view::npos : comma - begin)));
-    if (comma == std::string_view::npos) return fields;
-    begin = comma + 1;
-  }
-}
-
-}  // namespace
-
-std::vector<PersonDetection> parse_people_detections_csv(const std::string& text, const std::string& file,
+std::vector<PersonDetection> parse_people_detections_csv(const std::string& content, const std::string& file,
                                                          const ResourceLimits& limits) {
   std::vector<PersonDetection> detections;
   // Column indices; without a header the file is t,x,y.
   std::size_t columns = 3, t_col = 0, x_col = 1, y_col = 2, robot_col = std::string_view::npos;
   bool first = true;
-  const std::string_view all(text);
-  std::size_t line_no = 0;
-  for (std::size_t begin = 0; begin < all.size();) {
-    std::size_t end = all.find('\n', begin);
-    if (end == std::string_view::npos) end = all.size();
-    ++line_no;
-    const std::string_view line = text::trim(all.substr(begin, end - begin));
-    begin = end + 1;
-    if (line.empty()) continue;
-    const std::vector<std::string_view> fields = split_commas(line);
+  text::for_each_line(content, [&](std::string_view line, std::size_t line_no) {
+    const std::vector<std::string_view> fields = text::split_commas(line);
     double value = 0.0;
     if (std::exchange(first, false) && !text::parse_finite(fields[0], value)) {
       // The header: where t, x, y (and robot_id) are.
@@ -52,7 +30,7 @@ std::vector<PersonDetection> parse_people_detections_csv(const std::string& text
         throw ParseError(file, line_no, "a header must name the columns t, x and y (got '" + std::string(line) + "')");
       }
       columns = fields.size();
-      continue;
+      return;
     }
     if (fields.size() != columns) {
       throw ParseError(file, line_no, "expected " + std::to_string(columns) + " comma-separated values, got " +
@@ -71,7 +49,7 @@ std::vector<PersonDetection> parse_people_detections_csv(const std::string& text
     }
     if (robot_col != std::string_view::npos) d.robot_id = std::string(fields[robot_col]);
     detections.push_back(std::move(d));
-  }
+  });
   return detections;
 }
 

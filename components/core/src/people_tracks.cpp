@@ -15,8 +15,10 @@
 namespace semmap {
 namespace {
 
+using text::for_each_line;
 using text::is_blank;
 using text::parse_finite;
+using text::split_commas;
 using text::trim;
 
 constexpr double kMaxExactInteger = 9007199254740992.0;  // 2^53: above it a double skips integers
@@ -28,21 +30,6 @@ bool parse_integer(std::string_view word, std::int64_t& value) {
 }
 
 std::string quoted(std::string_view word) { return "'" + std::string(word) + "'"; }
-
-// Calls on_line(line_view, line_number) for every line that is not blank.
-template <typename OnLine>
-void for_each_line(const std::string& text, OnLine on_line) {
-  const std::string_view all(text);
-  std::size_t line_no = 0;
-  for (std::size_t begin = 0; begin < all.size();) {
-    std::size_t end = all.find('\n', begin);
-    if (end == std::string_view::npos) end = all.size();
-    ++line_no;
-    const std::string_view line = trim(all.substr(begin, end - begin));
-    begin = end + 1;
-    if (!line.empty()) on_line(line, line_no);
-  }
-}
 
 void append_number(std::string& out, double value) {
   char buffer[32];
@@ -69,13 +56,7 @@ std::vector<PersonObservation> parse_thor_csv(const std::string& text, const std
   bool first = true;
   std::vector<std::string_view> fields;
   for_each_line(text, [&](std::string_view line, std::size_t line_no) {
-    fields.clear();
-    for (std::size_t begin = 0;;) {
-      const std::size_t comma = line.find(',', begin);
-      fields.push_back(trim(line.substr(begin, comma == std::string_view::npos ? std::string_view::npos : comma - begin)));
-      if (comma == std::string_view::npos) break;
-      begin = comma + 1;
-    }
+    fields = split_commas(line);
     double value = 0.0;
     // A first line that does not start with a number can only be the header.
     if (std::exchange(first, false) && !parse_finite(fields[0], value)) {

@@ -10,23 +10,19 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "grid_masks.hpp"
+
 namespace semmap::storage {
 namespace {
 
 // 255 where a robot centre can stand: farther than radius_m from every obstacle cell (outside the
 // grid counts as one: nobody drives off the map).
 cv::Mat standable(const OccupancyGrid& map, const std::vector<std::uint8_t>* added, double radius_m) {
-  cv::Mat free_cells(map.height + 2, map.width + 2, CV_8U, cv::Scalar(0));
-  for (int y = 0; y < map.height; ++y) {
-    for (int x = 0; x < map.width; ++x) {
-      const std::int8_t c = map.at(x, y);
-      const bool obstacle = c < 0 || c >= 65 || (added && (*added)[map.index(x, y)]);
-      free_cells.at<std::uint8_t>(y + 1, x + 1) = obstacle ? 0 : 255;
-    }
+  std::vector<std::uint8_t> obstacle(map.cells.size(), 0);
+  for (std::size_t i = 0; i < map.cells.size(); ++i) {
+    obstacle[i] = map.cells[i] < 0 || map.cells[i] >= 65 || (added && (*added)[i]);
   }
-  cv::Mat distance_cells;
-  cv::distanceTransform(free_cells, distance_cells, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  cv::Mat out = distance_cells(cv::Rect(1, 1, map.width, map.height)) * map.resolution_m > radius_m;
+  cv::Mat out = detail::distance_to(map, obstacle, true) > radius_m;
   return out;
 }
 

@@ -8,7 +8,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "path_raster.hpp"
+#include "grid_masks.hpp"
 #include "semmap/occupancy/map_comparison.hpp"
 
 namespace semmap::storage {
@@ -77,7 +77,7 @@ StorageBlockingEvaluation evaluate_storage_blocking(const OccupancyGrid& storage
   StorageBlockingEvaluation e;
   const double cell_m2 = storage.resolution_m * storage.resolution_m;
   if (!paths.empty() && !storage.cells.empty()) {
-    const cv::Mat to_path = detail::distance_to_cells(storage, detail::rasterised_paths(storage, paths));
+    const cv::Mat to_path = detail::distance_to(storage, detail::rasterised_paths(storage, paths), false);
     std::size_t near = 0;
     for (int y = 0; y < storage.height; ++y) {
       for (int x = 0; x < storage.width; ++x) near += storage.at(x, y) >= 65 && to_path.at<float>(y, x) <= path_distance_m;

@@ -13,10 +13,12 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "path_raster.hpp"
+#include "grid_masks.hpp"
 #include "semmap/storage/reachability.hpp"
 
 namespace semmap::storage {
+
+using detail::distance_to;
 
 std::optional<OptionError> StorageOptions::Validate() const {
   if (auto e = require_positive("pallet_length_m", pallet_length_m)) return e;
@@ -85,18 +87,6 @@ void for_cells_in_rectangle(const OccupancyGrid& grid, const Eigen::Vector2d& ce
       if (std::abs(u) <= half_along_m && std::abs(v) <= half_across_m) visit(grid.index(x, y));
     }
   }
-}
-
-// Distance (m) from each cell centre to the nearest cell centre where `zero_where` is 1, with
-// everything outside the grid counting as such a cell.
-cv::Mat distance_to(const OccupancyGrid& grid, const std::vector<std::uint8_t>& zero_where, bool outside_counts) {
-  cv::Mat src(grid.height + 2, grid.width + 2, CV_8U, cv::Scalar(outside_counts ? 0 : 255));
-  for (int y = 0; y < grid.height; ++y) {
-    for (int x = 0; x < grid.width; ++x) src.at<std::uint8_t>(y + 1, x + 1) = zero_where[grid.index(x, y)] ? 0 : 255;
-  }
-  cv::Mat dist;
-  cv::distanceTransform(src, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  return dist(cv::Rect(1, 1, grid.width, grid.height)) * static_cast<float>(grid.resolution_m);
 }
 
 // The region's outer boundary through the centres of its boundary cells (holes are not in it).

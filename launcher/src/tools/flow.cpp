@@ -1,16 +1,18 @@
 // semmap flow: a CLiFF-map (docs/methods/flow.md) from tracked people (THÖR CSV or ETH obsmat.txt),
 // written as the reference's CSV (docs/formats.md) and, with --png, an arrows image.
-#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "semmap/core/bounded_file.hpp"
 #include "semmap/core/map_server.hpp"
 #include "semmap/core/people_detections.hpp"
 #include "semmap/core/people_tracks.hpp"
+#include "semmap/core/text_fields.hpp"
 #include "semmap/flow/build_cliff_map.hpp"
 #include "semmap/flow/cliff_render.hpp"
 #include "semmap/flow/track_detections.hpp"
@@ -30,31 +32,18 @@ struct FlowArgs {
 
 // A THÖR CSV starts with its header or with a row of 6 values; anything else is taken for detections.
 // Fields are compared trimmed, as the THÖR reader trims them.
-bool looks_like_thor(const std::string& text) {
-  std::size_t begin = 0;
-  while (begin < text.size()) {
-    std::size_t end = text.find('\n', begin);
-    if (end == std::string::npos) end = text.size();
-    const std::string line = text.substr(begin, end - begin);
-    begin = end + 1;
-    std::vector<std::string> fields;
-    for (std::size_t from = 0;;) {
-      const std::size_t comma = line.find(',', from);
-      std::string field = line.substr(from, comma == std::string::npos ? std::string::npos : comma - from);
-      field.erase(0, field.find_first_not_of(" \t\r"));
-      field.erase(field.find_last_not_of(" \t\r") + 1);
-      fields.push_back(field);
-      if (comma == std::string::npos) break;
-      from = comma + 1;
-    }
-    if (fields.size() == 1 && fields[0].empty()) continue;  // a blank line
-    if (fields.size() != 6) return false;
-    const char* const thor[6] = {"t", "id", "x", "y", "speed", "heading"};
-    bool header = true;
-    for (int i = 0; i < 6; ++i) header = header && fields[static_cast<std::size_t>(i)] == thor[i];
-    return header || fields[0] != "t";  // 6 values, or a header of 6 columns that is not a detections header
-  }
-  return true;
+bool looks_like_thor(const std::string& content) {
+  std::optional<bool> thor;  // decided by the first line that is not blank
+  text::for_each_line(content, [&](std::string_view line, std::size_t) {
+    if (thor) return;
+    const std::vector<std::string_view> fields = text::split_commas(line);
+    const char* const columns[6] = {"t", "id", "x", "y", "speed", "heading"};
+    bool header = fields.size() == 6;
+    for (std::size_t i = 0; header && i < 6; ++i) header = fields[i] == columns[i];
+    // 6 values, or THÖR's header; a header of other columns is a detections header.
+    thor = header || (fields.size() == 6 && fields[0] != "t");
+  });
+  return thor.value_or(true);
 }
 
 int run_flow(const FlowArgs& args) {

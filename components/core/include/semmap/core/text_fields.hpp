@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string_view>
 #include <system_error>
+#include <vector>
 
 namespace semmap::text {
 
@@ -16,6 +17,32 @@ inline std::string_view trim(std::string_view s) {
   while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
   while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
   return s;
+}
+
+// Calls on_line(line, line_number) for every line of text that is not blank, trimmed; lines are
+// numbered from 1 as an editor shows them.
+template <typename OnLine>
+void for_each_line(std::string_view text, OnLine on_line) {
+  std::size_t line_no = 0;
+  for (std::size_t begin = 0; begin < text.size();) {
+    std::size_t end = text.find('\n', begin);
+    if (end == std::string_view::npos) end = text.size();
+    ++line_no;
+    const std::string_view line = trim(text.substr(begin, end - begin));
+    begin = end + 1;
+    if (!line.empty()) on_line(line, line_no);
+  }
+}
+
+// The comma-separated fields of a line, each trimmed (an empty line is one empty field).
+inline std::vector<std::string_view> split_commas(std::string_view line) {
+  std::vector<std::string_view> fields;
+  for (std::size_t begin = 0;;) {
+    const std::size_t comma = line.find(',', begin);
+    fields.push_back(trim(line.substr(begin, comma == std::string_view::npos ? std::string_view::npos : comma - begin)));
+    if (comma == std::string_view::npos) return fields;
+    begin = comma + 1;
+  }
 }
 
 // std::from_chars: locale-independent, and it takes the whole word or nothing (no "0x10", no

@@ -1,6 +1,7 @@
 #pragma once
-// The robots' driven paths drawn into a grid (internal to the storage library: the finder keeps
-// them clear, the evaluation measures storage near them).
+// Masks drawn into a grid and distances to them (internal to the storage library): the robots'
+// driven paths, and the distance transform the finder, the reachability check and the evaluation
+// share.
 
 #include <algorithm>
 #include <cmath>
@@ -41,16 +42,16 @@ inline std::vector<std::uint8_t> rasterised_paths(const OccupancyGrid& grid, con
   return out;
 }
 
-// Distance (m) from each cell centre to the nearest cell where `zero_where` is 1 (infinite-ish where
-// there is none); row-major as the grid.
-inline cv::Mat distance_to_cells(const OccupancyGrid& grid, const std::vector<std::uint8_t>& zero_where) {
-  cv::Mat src(grid.height, grid.width, CV_8U);
+// Distance (m) from each cell centre to the nearest cell centre where `zero_where` is 1; with
+// outside_counts, everything outside the grid counts as such a cell. Row-major as the grid.
+inline cv::Mat distance_to(const OccupancyGrid& grid, const std::vector<std::uint8_t>& zero_where, bool outside_counts) {
+  cv::Mat src(grid.height + 2, grid.width + 2, CV_8U, cv::Scalar(outside_counts ? 0 : 255));
   for (int y = 0; y < grid.height; ++y) {
-    for (int x = 0; x < grid.width; ++x) src.at<std::uint8_t>(y, x) = zero_where[grid.index(x, y)] ? 0 : 255;
+    for (int x = 0; x < grid.width; ++x) src.at<std::uint8_t>(y + 1, x + 1) = zero_where[grid.index(x, y)] ? 0 : 255;
   }
   cv::Mat dist;
   cv::distanceTransform(src, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  return dist * static_cast<float>(grid.resolution_m);
+  return dist(cv::Rect(1, 1, grid.width, grid.height)) * static_cast<float>(grid.resolution_m);
 }
 
 }  // namespace semmap::storage::detail
