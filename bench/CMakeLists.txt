@@ -101,6 +101,9 @@ semmap_target_defaults(flow_bench)
 add_executable(places_bench places_bench.cpp)
 target_link_libraries(places_bench PRIVATE semmap::places)
 semmap_target_defaults(places_bench)
+add_executable(places_family_bench places_family_bench.cpp)
+target_link_libraries(places_family_bench PRIVATE semmap::places)
+semmap_target_defaults(places_family_bench)
 
 # Serialized bytes per robot on the fleet's input topics (bench/fleet_f1.sh runs it).
 add_executable(fleet_wire_bench fleet_wire_bench.cpp)

@@ -70,7 +70,8 @@ TEST(PlacesSystem, NonFiniteOrHugeParamsAreRefusedAtConfigure) {
   // would overflow a clock duration: the component's own cap.
   for (const std::string& params : {std::string("{delta: .inf}"), std::string("{delta: .nan}"), std::string("{cell_m: 1e400}"),
                                     std::string("{period_s: .inf}"), std::string("{period_s: 1e300}"),
-                                    std::string("{period_s: 1e12}")}) {
+                                    std::string("{period_s: 1e12}"), std::string("{descriptor: rings}"),
+                                    std::string("{openness_weight: 1.0}")}) {
     write_file(dir + "/c.yaml", "robots:\n  - id: r1\n    components:\n      - type: places\n        params: " + params + "\n");
     LaunchedProcess check({launcher_path(), "--check", dir + "/c.yaml"}, unique_domain_id(), dir + "/check.log");
     EXPECT_EQ(check.wait(30s), 2) << params << ": " << check.log();

@@ -59,9 +59,18 @@ TEST(PlacesTool, AislesAndHallsBecomeTwoCategoriesWhateverTheHeading) {
   EXPECT_NE(places["scans"][0]["category"], places["scans"][3]["category"]);
   EXPECT_EQ(places["scans"][0]["path"].size(), 1u);
   EXPECT_EQ(places["descriptor"]["planar_azimuth_bins"], 12);
-  EXPECT_EQ(places["descriptor"]["bins"], 144);
+  EXPECT_EQ(places["descriptor"]["kind"], "ndt_histogram+openness");
+  EXPECT_EQ(places["descriptor"]["bins"], 153);  // 144 NDT-histogram bins and 9 openness bins
   EXPECT_TRUE(std::filesystem::file_size(dir + "/out/dendrogram.png") > 0);
   EXPECT_TRUE(std::filesystem::file_size(dir + "/out/positions.png") > 0);
+  // The seed's descriptor, selected by name, tells the two kinds of place apart too.
+  const ToolRun seed = run_semmap(
+      {"places", "--scans", dir + "/scans", "--delta", "0.1", "--descriptor", "ndt_histogram", "--out", dir + "/seed"}, dir);
+  ASSERT_EQ(seed.exit_code, 0) << seed.err;
+  const json seed_places = json::parse(read_file(dir + "/seed/places.json"));
+  EXPECT_EQ(seed_places["descriptor"]["kind"], "ndt_histogram");
+  EXPECT_EQ(seed_places["descriptor"]["bins"], 144);
+  EXPECT_EQ(seed_places["category_count"], 2) << seed.out;
   std::filesystem::remove_all(dir);
 }
 
@@ -100,6 +109,14 @@ TEST(PlacesTool, BadInputGetsClearMessages) {
   write_pcd(dir + "/a.pcd", scene(true, 0));
   write_pcd(dir + "/empty.pcd", PointCloud{});
 
+  {
+    ToolRun run = run_semmap({"places", dir + "/a.pcd", "--delta", "0.1", "--descriptor", "rings", "--out", dir + "/out"}, dir);
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_NE(run.err.find("--descriptor: \"rings\" is not a descriptor"), std::string::npos) << run.err;
+    run = run_semmap({"places", dir + "/a.pcd", "--delta", "0.1", "--openness-weight", "1", "--out", dir + "/out"}, dir);
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_NE(run.err.find("--openness-weight: must be in (0, 1)"), std::string::npos) << run.err;
+  }
   for (const char* delta : {"0", "inf", "-1", "nan"}) {
     ToolRun run = run_semmap({"places", dir + "/a.pcd", "--delta", delta, "--out", dir + "/out"}, dir);
     EXPECT_EQ(run.exit_code, 2) << delta;

@@ -1,5 +1,5 @@
 // The places component. In: semmap/scans (every scan_every-th scan of the component's robot). Each
-// kept scan's NDT histogram is computed on arrival, on the reader's thread (about 3 ms, two NDT
+// kept scan's descriptor (NDT histogram, and openness by default) is computed on arrival, on the reader's thread (about 3 ms, two NDT
 // grids; cheap next to the 100 ms between scans, so not queued); at most every period_s, when new
 // scans came, all of them are categorised again (hierarchical k-means++ at delta). Out:
 // semmap/places (PlaceCategories, map-like), published after every run (each lists every scan); on
@@ -19,7 +19,7 @@
 #include <optional>
 
 #include "semmap/core/format.hpp"
-#include "semmap/places/ndt_histogram.hpp"
+#include "semmap/places/place_descriptor.hpp"
 #include "semmap/places/place_hierarchy.hpp"
 #include "semmap/places/places_output.hpp"
 #include "semmap/runtime/convert.hpp"
@@ -47,12 +47,20 @@ std::optional<OptionError> require_finite(const std::string& field, double value
 class PlacesNode : public runtime::Component {
  public:
   void configure(const config::Node& params) override {
-    delta_ = params.optional("delta", delta_);
+    const std::string kind = params.optional("descriptor", descriptor_kind_name(options_.kind));
+    if (const auto parsed = parse_descriptor_kind(kind)) {
+      options_.kind = *parsed;
+    } else {
+      params.check(OptionError{"descriptor", "must be ndt_histogram (the seed's) or ndt_histogram+openness (got \"" +
+                                                 kind + "\")"});
+    }
+    options_.openness_weight = params.optional("openness_weight", options_.openness_weight);
+    options_.ndt.cell_m = params.optional("cell_m", options_.ndt.cell_m);
+    options_.ndt.min_points_per_cell = params.optional("min_points_per_cell", options_.ndt.min_points_per_cell);
+    params.check(options_.Validate());
+    delta_ = params.optional("delta", default_delta(options_.kind));
     params.check(require_positive("delta", delta_));
     params.check(require_finite("delta", delta_));
-    options_.cell_m = params.optional("cell_m", options_.cell_m);
-    options_.min_points_per_cell = params.optional("min_points_per_cell", options_.min_points_per_cell);
-    params.check(options_.Validate());
     period_s_ = params.optional("period_s", period_s_);
     // Capped at a day: far above any useful period, and far below where turning the seconds into
     // clock ticks overflows (about 9.2e9 s in nanoseconds).
@@ -73,7 +81,7 @@ class PlacesNode : public runtime::Component {
           if (failed_) return;  // the worker has ended: keep nothing it would never categorise
           if (received_++ % static_cast<std::uint64_t>(scan_every_) != 0) return;
           const PointCloud cloud = runtime::from_msg(m);
-          ScanDescriptor d{cloud.seq, cloud.stamp_ns, ndt_histogram(cloud, options_).bins};
+          ScanDescriptor d{cloud.seq, cloud.stamp_ns, place_descriptor(cloud, options_).values};
           {
             std::lock_guard<std::mutex> lock(mutex_);
             descriptors_.push_back(std::move(d));
@@ -82,7 +90,8 @@ class PlacesNode : public runtime::Component {
           changed_.notify_one();
         },
         context.robot_id, failed);
-    context.logger.info("delta " + format_number(delta_) + ", " + format_number(options_.cell_m) + " m cells, every " +
+    context.logger.info(descriptor_kind_name(options_.kind) + ", delta " + format_number(delta_) + ", " +
+                        format_number(options_.ndt.cell_m) + " m cells, every " +
                         std::to_string(scan_every_) + ". scan, at most every " + format_number(period_s_) + " s" +
                         (out_dir_.empty() ? "" : ", writing to " + out_dir_));
     worker_.start([this] { run(); });
@@ -177,7 +186,7 @@ class PlacesNode : public runtime::Component {
     last_scans_ = scans;
   }
 
-  NdtHistogramOptions options_;
+  PlaceDescriptorOptions options_;
   double delta_ = 0.1;
   double period_s_ = 10.0;
   int scan_every_ = 5;

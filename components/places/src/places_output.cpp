@@ -14,7 +14,7 @@ namespace {
 
 // places.json with each scan's identity fields given by `scan_fields(i)`.
 template <class ScanFields>
-std::string places_json_with(const PlaceCategories& categories, std::size_t scan_count, const NdtHistogramOptions& options,
+std::string places_json_with(const PlaceCategories& categories, std::size_t scan_count, const PlaceDescriptorOptions& descriptor,
                              const ScanFields& scan_fields) {
   if (scan_count != categories.category_of_scan.size()) {
     throw std::invalid_argument("places_json: " + std::to_string(scan_count) + " scan names for " +
@@ -23,7 +23,8 @@ std::string places_json_with(const PlaceCategories& categories, std::size_t scan
   nlohmann::ordered_json out;
   out["delta"] = categories.delta;
   // Every descriptor option, so that a places.json says how its descriptors were made.
-  out["descriptor"] = {{"kind", "ndt_histogram"},
+  const NdtHistogramOptions& options = descriptor.ndt;
+  out["descriptor"] = {{"kind", descriptor_kind_name(descriptor.kind)},
                        {"cell_m", options.cell_m},
                        {"min_points_per_cell", options.min_points_per_cell},
                        {"linear_ratio", options.linear_ratio},
@@ -34,7 +35,16 @@ std::string places_json_with(const PlaceCategories& categories, std::size_t scan
                        {"spherical_bins", options.spherical_bins},
                        {"range_limits_m", options.range_limits_m},
                        {"perpendicular_tie_ratio", options.perpendicular_tie_ratio},
-                       {"bins", options.size()}};
+                       {"bins", descriptor.size()}};
+  if (descriptor.kind == PlaceDescriptorKind::kNdtHistogramOpenness) {
+    const OpennessOptions& o = descriptor.openness;
+    out["descriptor"]["openness"] = {{"weight", descriptor.openness_weight},
+                                     {"azimuth_sectors", o.azimuth_sectors},
+                                     {"band_below_m", o.band_below_m},
+                                     {"band_above_m", o.band_above_m},
+                                     {"min_range_m", o.min_range_m},
+                                     {"range_edges_m", o.range_edges_m}};
+  }
   out["category_count"] = categories.category_count();
   nlohmann::ordered_json sizes = nlohmann::ordered_json::array();
   for (int leaf : categories.leaf_of_category) sizes.push_back(categories.nodes[static_cast<std::size_t>(leaf)].scans.size());
@@ -63,13 +73,13 @@ std::string places_json_with(const PlaceCategories& categories, std::size_t scan
 }  // namespace
 
 std::string places_json(const PlaceCategories& categories, const std::vector<std::string>& scan_files,
-                        const NdtHistogramOptions& options) {
+                        const PlaceDescriptorOptions& options) {
   return places_json_with(categories, scan_files.size(), options,
                           [&](std::size_t i) { return nlohmann::ordered_json{{"file", scan_files[i]}}; });
 }
 
 std::string places_json(const PlaceCategories& categories, const std::vector<ScanStamp>& scans,
-                        const NdtHistogramOptions& options) {
+                        const PlaceDescriptorOptions& options) {
   return places_json_with(categories, scans.size(), options, [&](std::size_t i) {
     return nlohmann::ordered_json{{"seq", scans[i].seq}, {"stamp_ns", scans[i].stamp_ns}};
   });

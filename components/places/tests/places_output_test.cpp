@@ -39,8 +39,8 @@ TEST(PlacesOutput, JsonHoldsEachScansCategoryAndPath) {
 
 TEST(PlacesOutput, StreamJsonNamesScansBySeqAndStampAndHoldsEveryDescriptorOption) {
   const PlaceCategories c = three_scans();
-  NdtHistogramOptions o;
-  o.cap_elevation_deg = 70;
+  PlaceDescriptorOptions o;
+  o.ndt.cap_elevation_deg = 70;
   const auto j = nlohmann::json::parse(places_json(c, std::vector<ScanStamp>{{7, 700}, {8, 800}, {9, 900}}, o));
   ASSERT_EQ(j["scans"].size(), 3u);
   EXPECT_EQ(j["scans"][1]["seq"], 8);
@@ -51,6 +51,16 @@ TEST(PlacesOutput, StreamJsonNamesScansBySeqAndStampAndHoldsEveryDescriptorOptio
                           "planar_elevation_rings", "spherical_bins", "range_limits_m", "perpendicular_tie_ratio", "bins"}) {
     EXPECT_TRUE(j["descriptor"].contains(key)) << key;
   }
+  EXPECT_EQ(j["descriptor"]["kind"], "ndt_histogram+openness");
+  EXPECT_EQ(j["descriptor"]["bins"], o.ndt.size() + o.openness.size());
+  for (const char* key : {"weight", "azimuth_sectors", "band_below_m", "band_above_m", "min_range_m", "range_edges_m"}) {
+    EXPECT_TRUE(j["descriptor"]["openness"].contains(key)) << key;
+  }
+  o.kind = PlaceDescriptorKind::kNdtHistogram;  // the seed's: no openness block
+  const auto seed = nlohmann::json::parse(places_json(c, std::vector<ScanStamp>{{7, 700}, {8, 800}, {9, 900}}, o));
+  EXPECT_EQ(seed["descriptor"]["kind"], "ndt_histogram");
+  EXPECT_EQ(seed["descriptor"]["bins"], 144);
+  EXPECT_FALSE(seed["descriptor"].contains("openness"));
 }
 
 TEST(PlacesOutput, ImagesAreWrittenAndUnwritablePathsThrow) {

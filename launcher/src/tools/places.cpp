@@ -22,8 +22,9 @@
 #include "semmap/core/map_server.hpp"
 #include "semmap/core/text_fields.hpp"
 #include "semmap/core/tum.hpp"
-#include "semmap/places/ndt_histogram.hpp"
+#include "semmap/places/place_descriptor.hpp"
 #include "semmap/places/place_hierarchy.hpp"
+#include "semmap/places/place_labels.hpp"
 #include "semmap/places/places_output.hpp"
 #include "semmap/places/rand_index.hpp"
 #include "tool_outputs.hpp"
@@ -39,7 +40,8 @@ struct PlacesArgs {
   std::string scans_dir, out_dir, poses_tum, labels_csv, map_yaml;
   double delta = 0.0;
   int every = 1;
-  places::NdtHistogramOptions options;
+  places::PlaceDescriptorOptions options;
+  std::string descriptor = places::descriptor_kind_name(places::PlaceDescriptorOptions{}.kind);
 };
 
 // The scan's sequence number: its file name's stem when that is a whole number (the simulator's and
@@ -50,106 +52,48 @@ std::optional<std::uint64_t> scan_seq(const std::string& file) {
   return std::nullopt;
 }
 
-// Fields of one CSV line, trimmed (so a CRLF file reads as an LF one); "a,b," has three fields.
-std::vector<std::string> csv_fields(const std::string& line) {
-  std::vector<std::string> out;
-  std::string_view rest(line);
-  while (true) {
-    const std::size_t comma = rest.find(',');
-    out.emplace_back(text::trim(rest.substr(0, comma)));
-    if (comma == std::string_view::npos) break;
-    rest.remove_prefix(comma + 1);
-  }
-  return out;
-}
-
-// seq -> column -> label, from a CSV with a header naming a "seq" column (robotK/places.csv).
-std::map<std::uint64_t, std::map<std::string, std::string>> read_labels(const std::string& path,
-                                                                         std::vector<std::string>& columns) {
-  // A fifo, a device or a huge file is refused naming it (read_bounded_file throws ParseError).
-  std::istringstream in(read_bounded_file(path, cli_limits()));
-  std::string line;
-  if (!std::getline(in, line)) throw ParseError(path, 1, "empty: expected a header such as seq,stamp_ns,region,aisle");
-  const std::vector<std::string> header = csv_fields(line);
-  const auto seq_it = std::find(header.begin(), header.end(), "seq");
-  if (seq_it == header.end()) throw ParseError(path, 1, "the header has no \"seq\" column");
-  const std::size_t seq_col = static_cast<std::size_t>(seq_it - header.begin());
-  for (std::size_t i = 0; i < header.size(); ++i) {
-    if (header[i].empty()) throw ParseError(path, 1, "column " + std::to_string(i + 1) + " has no name");
-    if (std::find(header.begin(), header.begin() + static_cast<std::ptrdiff_t>(i), header[i]) != header.begin() + static_cast<std::ptrdiff_t>(i)) {
-      throw ParseError(path, 1, "column \"" + header[i] + "\" appears twice");
-    }
-    if (header[i] != "seq" && header[i] != "stamp_ns") columns.push_back(header[i]);
-  }
-  std::map<std::uint64_t, std::map<std::string, std::string>> out;
-  int line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (text::trim(line).empty()) continue;
-    const std::vector<std::string> cells = csv_fields(line);
-    if (cells.size() != header.size()) {
-      throw ParseError(path, line_no, std::to_string(cells.size()) + " fields, the header has " + std::to_string(header.size()));
-    }
-    std::uint64_t seq = 0;
-    if (!text::parse_unsigned(cells[seq_col], seq)) {
-      throw ParseError(path, line_no, "seq \"" + cells[seq_col] + "\" is not a whole number >= 0");
-    }
-    if (out.count(seq)) throw ParseError(path, line_no, "seq " + cells[seq_col] + " appears twice");
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (cells[i].empty()) throw ParseError(path, line_no, header[i] + " is empty");
-      out[seq][header[i]] = cells[i];
-    }
-  }
-  return out;
-}
-
 void evaluate(const places::PlaceCategories& at_delta, const std::vector<Eigen::VectorXd>& descriptors,
               const std::vector<std::string>& files, const std::vector<std::uint64_t>& seqs,
               const std::string& labels_csv) {
-  std::vector<std::string> columns;
-  const auto labels = read_labels(labels_csv, columns);
+  const places::PlaceLabels labels = places::read_place_labels(labels_csv, cli_limits());
   std::vector<std::size_t> labelled;  // scans with a label row
   for (std::size_t i = 0; i < files.size(); ++i) {
-    if (labels.count(seqs[i])) labelled.push_back(i);
+    if (labels.by_seq.count(seqs[i])) labelled.push_back(i);
   }
   std::printf("labels %s: %zu of %zu scans labelled\n", labels_csv.c_str(), labelled.size(), files.size());
   if (labelled.empty()) return;
   std::vector<Eigen::VectorXd> d;
   for (std::size_t i : labelled) d.push_back(descriptors[i]);
   const places::PlaceCategories tree = places::categorise_places(d, 1e-9);  // the whole tree, cut below
-  const auto restrict = [&](const places::PlaceCategories& c) {
-    std::vector<int> out;
-    for (std::size_t i : labelled) out.push_back(c.category_of_scan[i]);
-    return out;
-  };
-  for (const std::string& column : columns) {
+  std::vector<int> at_delta_labelled;
+  for (std::size_t i : labelled) at_delta_labelled.push_back(at_delta.category_of_scan[i]);
+  std::map<std::string, std::vector<int>> truth;
+  for (const std::string& column : labels.columns) {
     std::vector<std::string> names;
-    for (std::size_t i : labelled) names.push_back(labels.at(seqs[i]).at(column));
-    const std::vector<int> truth = places::label_ids(names);
-    const int k = static_cast<int>(std::set<int>(truth.begin(), truth.end()).size());
-    std::printf("%s: %d labels;", column.c_str(), k);
+    for (std::size_t i : labelled) names.push_back(labels.by_seq.at(seqs[i]).at(column));
+    truth[column] = places::label_ids(names);
+  }
+  for (const std::string& column : labels.columns) {
+    const std::vector<int>& t = truth[column];
+    std::printf("%s: %d labels;", column.c_str(), static_cast<int>(std::set<int>(t.begin(), t.end()).size()));
     std::printf(" ARI at delta %.6g (%d categories): %.3f;", at_delta.delta, at_delta.category_count(),
-                places::adjusted_rand_index(restrict(at_delta), truth));
-    const double delta_k = places::delta_for_category_count(tree, k);
-    if (delta_k > 0) {
-      std::printf(" at delta %.6g (%d categories): %.3f\n", delta_k, k,
-                  places::adjusted_rand_index(places::cut_places(tree, delta_k).category_of_scan, truth));
+                places::adjusted_rand_index(at_delta_labelled, t));
+    if (const auto a = places::agreement_at_label_count(tree, t)) {
+      std::printf(" at delta %.6g (%d categories): %.3f\n", a->delta, a->categories, a->ari);
     } else {
-      std::printf(" no delta gives %d categories\n", k);
+      std::printf(" no delta gives that many categories\n");
     }
   }
   std::printf("delta      categories");
-  for (const std::string& column : columns) std::printf("  ARI(%s)", column.c_str());
+  for (const std::string& column : labels.columns) std::printf("  ARI(%s)", column.c_str());
   std::printf("\n");
   for (int k = 1; k <= 8; ++k) {
     const double delta_k = places::delta_for_category_count(tree, k);
     if (delta_k <= 0) continue;
     const places::PlaceCategories cut = places::cut_places(tree, delta_k);
     std::printf("%-10.6g %10d", delta_k, cut.category_count());
-    for (const std::string& column : columns) {
-      std::vector<std::string> names;
-      for (std::size_t i : labelled) names.push_back(labels.at(seqs[i]).at(column));
-      std::printf("  %*.3f", static_cast<int>(column.size()) + 5, places::adjusted_rand_index(cut.category_of_scan, places::label_ids(names)));
+    for (const std::string& column : labels.columns) {
+      std::printf("  %*.3f", static_cast<int>(column.size()) + 5, places::adjusted_rand_index(cut.category_of_scan, truth[column]));
     }
     std::printf("\n");
   }
@@ -165,8 +109,18 @@ int run_places(PlacesArgs args) {
     std::cerr << "semmap places: --every: must be >= 1 (got " << args.every << ")\n";
     return 2;
   }
+  if (const auto kind = places::parse_descriptor_kind(args.descriptor)) {
+    args.options.kind = *kind;
+  } else {
+    std::cerr << "semmap places: --descriptor: \"" << args.descriptor
+              << "\" is not a descriptor: ndt_histogram (the seed's) or ndt_histogram+openness\n";
+    return 2;
+  }
   if (auto e = args.options.Validate()) {
-    std::cerr << "semmap places: " << (e->field == "cell_m" ? "--cell" : e->field == "perpendicular_tie_ratio" ? "--tie-ratio" : e->field) << ": " << e->rule << "\n";
+    const std::map<std::string, std::string> flag_of = {
+        {"cell_m", "--cell"}, {"perpendicular_tie_ratio", "--tie-ratio"}, {"openness_weight", "--openness-weight"}};
+    const auto flag = flag_of.find(e->field);
+    std::cerr << "semmap places: " << (flag != flag_of.end() ? flag->second : e->field) << ": " << e->rule << "\n";
     return 2;
   }
   std::vector<std::string> files = args.scans;
@@ -221,14 +175,14 @@ int run_places(PlacesArgs args) {
       return 2;
     }
     const auto start = std::chrono::steady_clock::now();
-    const places::NdtHistogram h = places::ndt_histogram(scan, args.options);
+    const places::PlaceDescriptor h = places::place_descriptor(scan, args.options);
     descriptor_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (h.cells == 0) {
+    if (h.ndt.cells == 0) {
       ++without_cells;
       std::cerr << "semmap places: note: " << files[i] << ": " << scan.size()
-                << " points give no NDT cell (empty or too sparse): its descriptor is all zeros\n";
+                << " points give no NDT cell (empty or too sparse): its NDT histogram is all zeros\n";
     }
-    descriptors.push_back(h.bins);
+    descriptors.push_back(h.values);
     if (files.size() >= 50 && (i + 1) % (files.size() / 10) == 0) {
       std::cerr << "semmap places: descriptors " << (100 * (i + 1)) / files.size() << "% (" << i + 1 << " of "
                 << files.size() << ")\n";
@@ -295,8 +249,14 @@ Tool add_places(CLI::App& app) {
   command->add_option("--map", args->map_yaml, "map (map_server YAML) drawn under positions.png, e.g. the simulator's ground_truth/map.yaml");
   command->add_option("--labels", args->labels_csv, "ground-truth labels CSV with a seq column (the simulator's robotK/places.csv): prints adjusted Rand indices");
   command->add_option("--every", args->every, "use every N-th scan")->capture_default_str();
-  command->add_option("--cell", args->options.cell_m, "NDT cell edge, m")->capture_default_str();
-  command->add_option("--tie-ratio", args->options.perpendicular_tie_ratio,
+  command->add_option("--descriptor", args->descriptor,
+                      "ndt_histogram (the seed's) or ndt_histogram+openness (with the free-space signature)")
+      ->capture_default_str();
+  command->add_option("--openness-weight", args->options.openness_weight,
+                      "openness's share of the combined descriptor, in (0, 1)")
+      ->capture_default_str();
+  command->add_option("--cell", args->options.ndt.cell_m, "NDT cell edge, m")->capture_default_str();
+  command->add_option("--tie-ratio", args->options.ndt.perpendicular_tie_ratio,
                       "near-tie of two wall directions ~90 deg apart: the rival's share of the dominant one's cells "
                       "from which the nearer walls decide (0: off)")
       ->capture_default_str();

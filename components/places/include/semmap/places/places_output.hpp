@@ -10,14 +10,14 @@
 #include <Eigen/Core>
 
 #include "semmap/core/occupancy_grid.hpp"
-#include "semmap/places/ndt_histogram.hpp"
+#include "semmap/places/place_descriptor.hpp"
 #include "semmap/places/place_hierarchy.hpp"
 
 namespace semmap::places {
 
 // places.json text. scan_files: one name per scan, in the categorisation's order.
 std::string places_json(const PlaceCategories& categories, const std::vector<std::string>& scan_files,
-                        const NdtHistogramOptions& options);
+                        const PlaceDescriptorOptions& options);
 
 // A scan as the component knows it (from semmap/scans): its sequence number and stamp.
 struct ScanStamp {
@@ -27,7 +27,7 @@ struct ScanStamp {
 
 // The same, with "seq" and "stamp_ns" per scan instead of "file" (as the recorder writes semmap/places).
 std::string places_json(const PlaceCategories& categories, const std::vector<ScanStamp>& scans,
-                        const NdtHistogramOptions& options);
+                        const PlaceDescriptorOptions& options);
 
 // The tree as an image: internal nodes at the height of their split distance, leaves at the bottom
 // with "C<category> (<size>)". Throws std::runtime_error when the file cannot be written.

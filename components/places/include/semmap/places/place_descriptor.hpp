@@ -1,0 +1,51 @@
+#pragma once
+// The descriptor places are clustered by: the seed's NDT histogram alone, or the NDT histogram
+// followed by the openness signature (docs/methods/places.md, "Descriptor"). Both parts sum to one
+// on their own; the combined vector holds (1 - w) times the histogram and w times the openness, so
+// the Euclidean distance k-means uses weighs them by w.
+
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "semmap/core/options.hpp"
+#include "semmap/core/point_cloud.hpp"
+#include "semmap/places/ndt_histogram.hpp"
+#include "semmap/places/openness.hpp"
+
+namespace semmap::places {
+
+enum class PlaceDescriptorKind {
+  kNdtHistogram,          // the seed's descriptor (section 6)
+  kNdtHistogramOpenness,  // the NDT histogram and the openness signature
+};
+
+// "ndt_histogram" / "ndt_histogram+openness": the config and CLI spelling.
+std::string descriptor_kind_name(PlaceDescriptorKind kind);
+std::optional<PlaceDescriptorKind> parse_descriptor_kind(const std::string& name);
+
+// A sensitivity that gives 2-4 categories on the shipped simulated warehouses with this
+// descriptor (0.1 for the NDT histogram, 0.2 with openness, whose shares move more between places;
+// docs/methods/places.md): the places component's default when its config gives no delta.
+double default_delta(PlaceDescriptorKind kind);
+
+struct PlaceDescriptorOptions {
+  PlaceDescriptorKind kind = PlaceDescriptorKind::kNdtHistogramOpenness;
+  NdtHistogramOptions ndt;
+  OpennessOptions openness;
+  double openness_weight = 0.5;  // w in (0, 1): the openness part's share (kNdtHistogramOpenness only)
+
+  std::optional<OptionError> Validate() const;
+  int size() const;
+};
+
+struct PlaceDescriptor {
+  Eigen::VectorXd values;  // what categorise_places clusters
+  NdtHistogram ndt;        // the histogram part, with its cell counts and dominant direction
+};
+
+// Throws std::invalid_argument when options.Validate() fails.
+PlaceDescriptor place_descriptor(const PointCloud& scan_sensor, const PlaceDescriptorOptions& options = {});
+
+}  // namespace semmap::places
