@@ -101,7 +101,6 @@ robots:
         type: places
         params:
           scan_every: 1           # the fleet's scans are its keyframes' clouds, about one per metre
-          cell_m: 2.0             # 2 m cells tell in-aisle from out-of-aisle better on coop_like (docs/methods/places.md)
           period_s: 5
           out_dir: ../output/fleet/places
       - name: recorder

@@ -70,7 +70,6 @@ robots:
         type: places
         params:
           delta: 0.1
-          cell_m: 2.0              # 2 m cells tell in-aisle from out-of-aisle better on coop_like (docs/methods/places.md)
           scan_every: 5
           period_s: 2
           out_dir: ../output/one_robot/places
