@@ -3,6 +3,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
 semmap_add_library(report
   SOURCES src/truth_scores.cpp src/report_outputs.cpp
   PUBLIC_LIBS semmap::core semmap::occupancy semmap::flow semmap::storage semmap::shelves semmap::declutter semmap::sim
+    semmap::places
   PRIVATE_LIBS nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs opencv_imgproc)
 target_include_directories(semmap_report SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 

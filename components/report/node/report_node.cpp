@@ -110,7 +110,8 @@ class ReportNode : public runtime::Component {
     places_reader_ = std::make_unique<Reader<msg::PlaceCategoriesPubSubType>>(
         context, topics::kPlaces,
         [this](const msg::PlaceCategories& m) {
-          PlaceSummary places{m.scans().size(), m.delta(), {m.category_sizes().begin(), m.category_sizes().end()}};
+          PlaceSummary places{m.scans().size(), m.delta(), {m.category_sizes().begin(), m.category_sizes().end()}, {}};
+          for (const msg::PlaceScan& scan : m.scans()) places.scan_categories.push_back({scan.stamp_ns(), scan.category()});
           keep([&] { map_.places = std::move(places); });
         },
         robot, failed);

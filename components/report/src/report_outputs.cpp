@@ -153,8 +153,13 @@ std::vector<std::string> summary_lines(const SemanticMap& map, const std::option
     line("pick-slots", none);
   }
   if (map.flow) {
-    line("flow", std::to_string(map.flow->locations.size()) + " locations, " +
-                     std::to_string(map.flow->component_count()) + " motion components");
+    std::string text = std::to_string(map.flow->locations.size()) + " locations, " +
+                       std::to_string(map.flow->component_count()) + " motion components";
+    if (scores && scores->flow) {
+      text += "; along the world's people flows (30 deg, either way): " + percent(scores->flow->share()) + " of the " +
+              std::to_string(scores->flow->on_flows) + " locations within 1 m of one";
+    }
+    line("flow", text);
   } else {
     line("flow", none);
   }
@@ -167,6 +172,11 @@ std::vector<std::string> summary_lines(const SemanticMap& map, const std::option
       text += "; on racks or walls " + std::to_string(e.on_structure) + " of " + std::to_string(e.storage_cells) +
               " cells, truly free " + percent(e.free_and_quiet_share());
     }
+    if (scores && scores->storage_blocking) {
+      const auto& b = *scores->storage_blocking;
+      text += "; within 1 m of the robots' path " + rounded(b.near_path_m2, 3) + " m2, floor cut off " +
+              rounded(b.reachability.cut_off_m2, 3) + " m2";
+    }
     line("storage", text);
   } else {
     line("storage", none);
@@ -174,9 +184,17 @@ std::vector<std::string> summary_lines(const SemanticMap& map, const std::option
   if (map.places) {
     std::string sizes;
     for (std::uint32_t size : map.places->category_sizes) sizes += (sizes.empty() ? "" : ", ") + std::to_string(size);
-    line("places", std::to_string(map.places->scans) + " scans in " +
+    std::string text = std::to_string(map.places->scans) + " scans in " +
                        std::to_string(map.places->category_sizes.size()) + " categories (" + sizes + ") at delta " +
-                       format_number(map.places->delta));
+                       format_number(map.places->delta);
+    if (scores && scores->places) {
+      const auto& a = *scores->places;
+      text += "; ARI against the aisle labels (" + std::to_string(a.aisle_labels) + ") " + rounded(a.ari_aisle, 3) +
+              ", the regions (" + std::to_string(a.region_labels) + ") " + rounded(a.ari_region, 3) + ", over " +
+              std::to_string(a.scored) + " scans placed";
+      if (a.unplaced > 0) text += " (" + std::to_string(a.unplaced) + " not: no keyframe at their stamp)";
+    }
+    line("places", text);
   } else {
     line("places", none);
   }
@@ -238,6 +256,25 @@ std::string summary_json(const SemanticMap& map, const std::optional<TruthScores
                       {"on_structure", e.on_structure},
                       {"on_clutter", e.on_clutter},
                       {"free_share", e.free_and_quiet_share()}};
+      if (scores->storage_blocking) {
+        const auto& b = *scores->storage_blocking;
+        s["storage"]["near_path_m2"] = b.near_path_m2;
+        s["storage"]["reachable_m2"] = b.reachability.reachable_before_m2;
+        s["storage"]["reachable_with_storage_m2"] = b.reachability.reachable_after_m2;
+        s["storage"]["cut_off_m2"] = b.reachability.cut_off_m2;
+      }
+    }
+    if (scores->flow) {
+      s["flow"] = {{"locations_on_flows", scores->flow->on_flows},
+                   {"along_flows", scores->flow->along},
+                   {"along_share", scores->flow->share()}};
+    }
+    if (scores->places) {
+      const auto& a = *scores->places;
+      s["places"] = {{"scans_scored", a.scored},        {"scans_unplaced", a.unplaced},
+                     {"categories", a.categories},      {"aisle_labels", a.aisle_labels},
+                     {"ari_aisle", a.ari_aisle},        {"region_labels", a.region_labels},
+                     {"ari_region", a.ari_region}};
     }
   }
   j["images"] = images;

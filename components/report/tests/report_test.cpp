@@ -11,8 +11,10 @@
 #include <nlohmann/json.hpp>
 
 #include "semmap/report/report_outputs.hpp"
+#include "semmap/places/rand_index.hpp"
 #include "semmap/report/truth_scores.hpp"
 #include "semmap/sim/outputs.hpp"
+#include "semmap/sim/places.hpp"
 #include "semmap/sim/world.hpp"
 
 namespace semmap::report {
@@ -61,7 +63,7 @@ SemanticMap perfect_map(const sim::BuiltWorld& world) {
   }
   storage.storage_area_m2 = storage_cells * 0.01;
   map.storage = storage;
-  map.places = PlaceSummary{12, 0.1, {7, 5}};
+  map.places = PlaceSummary{12, 0.1, {7, 5}, {}};
   return map;
 }
 
@@ -151,6 +153,125 @@ TEST(TruthScores, SlotsTheMapHasNotSeenAreLeftOutOfTheSeenScore) {
   EXPECT_DOUBLE_EQ(scores.pick_slots_seen->precision, 1.0);
   EXPECT_DOUBLE_EQ(scores.pick_slots_seen->recall, static_cast<double>(west.size()) / scores.seen_truth_slots);
   EXPECT_GT(scores.pick_slots_seen->recall, scores.pick_slots->recall);
+}
+
+// Positions every 0.5 m along the world's people flows, with each step's direction.
+std::vector<std::pair<Eigen::Vector2d, double>> along_the_flows(const sim::BuiltWorld& world) {
+  std::vector<std::pair<Eigen::Vector2d, double>> out;
+  for (const sim::PeopleFlow& f : world.world.people.flows) {
+    for (std::size_t i = 0; i + 1 < f.path_m.size(); ++i) {
+      const Eigen::Vector2d step = f.path_m[i + 1] - f.path_m[i];
+      for (double t = 0.25; t < step.norm(); t += 0.5) {
+        out.push_back({f.path_m[i] + step.normalized() * t, std::atan2(step.y(), step.x())});
+      }
+    }
+  }
+  return out;
+}
+
+TEST(TruthScores, FlowIsScoredByHowItsStrongestDirectionFollowsThePeopleFlows) {
+  SemanticMap map = perfect_map(orkla());
+  const auto points = along_the_flows(orkla());
+  ASSERT_GT(points.size(), 50u);
+  const auto cliff_heading = [&](double turn_rad) {
+    flow::CliffMap cliff;
+    for (const auto& [p, heading] : points) {
+      flow::CliffLocation l;
+      l.position_m = p;
+      l.components.push_back({1.0, std::fmod(heading + turn_rad + 4 * M_PI, 2 * M_PI), 1.2, Eigen::Matrix2d::Identity()});
+      cliff.locations.push_back(l);
+    }
+    flow::CliffLocation far;  // nowhere near a flow: not scored
+    far.position_m = {-50.0, -50.0};
+    far.components.push_back({1.0, 0.0, 1.0, Eigen::Matrix2d::Identity()});
+    cliff.locations.push_back(far);
+    return cliff;
+  };
+  map.flow = cliff_heading(0.0);
+  TruthScores scores = score_against_world(map, orkla(), Eigen::Isometry2d::Identity());
+  ASSERT_TRUE(scores.flow);
+  EXPECT_EQ(scores.flow->on_flows, points.size());
+  EXPECT_DOUBLE_EQ(scores.flow->share(), 1.0);
+  map.flow = cliff_heading(M_PI);  // walking back along the flow counts
+  EXPECT_DOUBLE_EQ(score_against_world(map, orkla(), Eigen::Isometry2d::Identity()).flow->share(), 1.0);
+  map.flow = cliff_heading(M_PI / 2);  // across the flows: none follows them
+  scores = score_against_world(map, orkla(), Eigen::Isometry2d::Identity());
+  EXPECT_EQ(scores.flow->along, 0u);
+}
+
+TEST(TruthScores, PlacesAreScoredAgainstTheLabelsAtTheirKeyframesPositions) {
+  SemanticMap map = perfect_map(orkla());
+  // One keyframe every metre along y = 5 .. 40 at x = 10 (through aisles and the cross aisle);
+  // each scan categorised exactly by its true aisle label.
+  const Eigen::Isometry2d T_world_map = Eigen::Translation2d(2.0, -1.0) * Eigen::Rotation2Dd(0.4);
+  map.places = PlaceSummary{};
+  std::vector<std::string> labels;
+  for (int i = 0; i < 36; ++i) {
+    const Eigen::Vector2d p_world(10.0 + 0.3 * i, 5.0 + i);
+    PoseStamped pose;
+    pose.stamp_ns = 1'000'000'000LL * i;
+    pose.T_frame_body.translation().head<2>() = T_world_map.inverse() * p_world;
+    map.keyframe_poses.push_back(pose);
+    labels.push_back(sim::place_label(orkla(), p_world).aisle);
+  }
+  const std::vector<int> ids = places::label_ids(labels);
+  for (int i = 0; i < 36; ++i) map.places->scan_categories.push_back({1'000'000'000LL * i + 100'000'000, ids[i]});
+  map.places->scan_categories.push_back({900'000'000'000LL, 0});  // no keyframe within 0.5 s
+  // Two robots' keyframes at one stamp, 20 m apart: that scan cannot be placed.
+  PoseStamped other = map.keyframe_poses.back();
+  other.T_frame_body.translation().x() += 20.0;
+  map.keyframe_poses.push_back(other);
+  map.places->scan_categories.push_back({map.keyframe_poses.back().stamp_ns, 1});
+  const TruthScores scores = score_against_world(map, orkla(), T_world_map);
+  ASSERT_TRUE(scores.places);
+  EXPECT_EQ(scores.places->scored, 35u);  // the last keyframe's own scan is ambiguous as well
+  EXPECT_EQ(scores.places->unplaced, 3u);
+  EXPECT_GE(scores.places->aisle_labels, 2);
+  EXPECT_DOUBLE_EQ(scores.places->ari_aisle, 1.0);
+}
+
+TEST(TruthScores, StorageIsScoredAgainstTheRobotsPathsOnePerRobot) {
+  SemanticMap map = perfect_map(orkla());
+  // The storage square's centre, and two robots whose keyframes interleave in stamp order: one
+  // drives through the storage, the other 15 m away.
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  int n = 0;
+  for (std::size_t i = 0; i < map.storage->storage.size(); ++i) {
+    if (!map.storage->storage[i]) continue;
+    centre += map.storage->grid.cell_centre_m(static_cast<int>(i % map.storage->grid.width), static_cast<int>(i / map.storage->grid.width));
+    ++n;
+  }
+  centre /= n;
+  const auto drive = [&](double offset_m) {
+    map.keyframe_poses.clear();
+    for (int i = -10; i <= 10; ++i) {
+      for (double y_off : {offset_m, offset_m + 15.0}) {
+        PoseStamped pose;
+        pose.stamp_ns = 1'000'000'000LL * (i + 10);
+        pose.T_frame_body.translation().head<2>() = centre + Eigen::Vector2d(i, y_off);
+        map.keyframe_poses.push_back(pose);
+      }
+    }
+    return score_against_world(map, orkla(), Eigen::Isometry2d::Identity());
+  };
+  TruthScores scores = drive(0.0);
+  ASSERT_TRUE(scores.storage_blocking);
+  EXPECT_GT(scores.storage_blocking->near_path_m2, 1.0);
+  scores = drive(8.0);  // 8 m and 23 m off: the chains must not be joined across the storage
+  EXPECT_DOUBLE_EQ(scores.storage_blocking->near_path_m2, 0.0);
+}
+
+TEST(TruthScores, RobotPathsSplitInterleavedRobots) {
+  std::vector<Eigen::Vector2d> positions;
+  for (int i = 0; i < 5; ++i) {
+    positions.emplace_back(i, 0.0);
+    positions.emplace_back(i, 10.0);
+  }
+  const auto paths = robot_paths(positions, kPathStep_m);
+  ASSERT_EQ(paths.size(), 2u);
+  EXPECT_EQ(paths[0].size(), 5u);
+  EXPECT_EQ(paths[1].size(), 5u);
+  EXPECT_DOUBLE_EQ(paths[1].back().y(), 10.0);
 }
 
 TEST(TruthScores, ADeclutteredMapOfAnotherOccupancyVersionIsNotScored) {

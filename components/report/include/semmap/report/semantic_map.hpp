@@ -16,10 +16,16 @@
 
 namespace semmap::report {
 
+struct PlaceScanCategory {
+  std::int64_t stamp_ns = 0;  // the scan's stamp (a keyframe's, when the fleet republished it)
+  int category = 0;
+};
+
 struct PlaceSummary {
   std::size_t scans = 0;
   double delta = 0.0;
   std::vector<std::uint32_t> category_sizes;  // scans per category, category order
+  std::vector<PlaceScanCategory> scan_categories;  // per scan, in the message's order
 };
 
 struct SemanticMap {
