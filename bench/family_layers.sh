@@ -72,8 +72,9 @@ PY
     row=$(python3 -c "
 import json, sys
 s, dc, st = (json.loads(a) for a in sys.argv[1:4])
-print('| $kind | $seed | %.3f | %.3f | %.3f | %.1f | %.2f | %.1f (%.1f) | %.2f | %s |' % (
-    s['f1'], dc['structure_kept_share'], dc['clutter_removed_share'], st['storage_m2'], st['near_path_m2'],
+clutter = '%.3f' % dc['clutter_removed_share'] if dc['clutter_cells'] > 0 else '-'  # a world without clutter
+print('| $kind | $seed | %.3f | %.3f | %s | %.1f | %.2f | %.1f (%.1f) | %.2f | %s |' % (
+    s['f1'], dc['structure_kept_share'], clutter, st['storage_m2'], st['near_path_m2'],
     st['reachable_m2'], st['reachable_with_storage_m2'], st['cut_off_m2'], sys.argv[4]))" "$shelves" "$declutter" "$storage" "${places:-nan}")
     echo "$row" >&2
     rows+=("$row")
@@ -82,12 +83,12 @@ done
 printf '%s\n' "${rows[@]}" | python3 -c "
 import statistics, sys
 rows = [[c.strip() for c in l.strip().strip('|').split('|')] for l in sys.stdin if l.strip()]
-def col(i): return [float(r[i].split()[0]) for r in rows]
+def col(i): return [float(r[i].split()[0]) for r in rows if r[i] != '-']
 def line(name, v, worst):
     print('%s: median %.3f, worst %.3f over %d worlds' % (name, statistics.median(v), worst(v), len(v)))
 line('shelf F1', col(2), min)
 line('ROSE structure kept', col(3), min)
-line('ROSE clutter removed', col(4), min)
+line('ROSE clutter removed (worlds with clutter)', col(4), min)
 line('storage m2 within 1 m of the path', col(6), max)
 line('storage floor cut off m2', col(8), max)
 line('places ARI (aisle)', col(9), min)

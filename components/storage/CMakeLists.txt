@@ -1,7 +1,7 @@
 # Storage: suggested places for temporary pallet storage (free, clear of structure and of people's paths).
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
 semmap_add_library(storage
-  SOURCES src/storage_finder.cpp src/reachability.cpp src/storage_output.cpp src/storage_render.cpp src/storage_evaluation.cpp
+  SOURCES src/storage_finder.cpp src/reachability.cpp src/robot_paths.cpp src/storage_output.cpp src/storage_render.cpp src/storage_evaluation.cpp
   PUBLIC_LIBS semmap::core semmap::occupancy semmap::flow
   PRIVATE_LIBS opencv_core opencv_imgcodecs opencv_imgproc)
 target_include_directories(semmap_storage SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -9,6 +9,7 @@
 #include "semmap/places/rand_index.hpp"
 #include "semmap/sim/outputs.hpp"
 #include "semmap/sim/places.hpp"
+#include "semmap/storage/robot_paths.hpp"
 
 namespace semmap::report {
 namespace {
@@ -138,27 +139,6 @@ FlowAgreement score_flow(const flow::CliffMap& cliff, const std::vector<sim::Peo
 
 }  // namespace
 
-std::vector<std::vector<Eigen::Vector2d>> robot_paths(const std::vector<Eigen::Vector2d>& positions_m, double step_m) {
-  std::vector<std::vector<Eigen::Vector2d>> paths;
-  for (const Eigen::Vector2d& p : positions_m) {
-    std::vector<Eigen::Vector2d>* nearest = nullptr;
-    double nearest_m = step_m;
-    for (auto& path : paths) {
-      const double d = (path.back() - p).norm();
-      if (d <= nearest_m) {
-        nearest_m = d;
-        nearest = &path;
-      }
-    }
-    if (nearest != nullptr) {
-      nearest->push_back(p);
-    } else {
-      paths.push_back({p});
-    }
-  }
-  return paths;
-}
-
 OccupancyGrid grid_in_world(const OccupancyGrid& grid, const Eigen::Isometry2d& T_world_map) {
   OccupancyGrid moved = grid;
   const Eigen::Vector2d origin = T_world_map * Eigen::Vector2d(grid.origin_x_m, grid.origin_y_m);
@@ -216,7 +196,7 @@ TruthScores score_against_world(const SemanticMap& map, const sim::BuiltWorld& w
     if (!map.keyframe_poses.empty()) {
       std::vector<Eigen::Vector2d> positions;
       for (const PoseStamped& pose : map.keyframe_poses) positions.push_back(T_world_map * pose.T_frame_body.translation().head<2>());
-      scores.storage_blocking = storage::evaluate_storage_blocking(mask_world, truth_map, robot_paths(positions, kPathStep_m),
+      scores.storage_blocking = storage::evaluate_storage_blocking(mask_world, truth_map, storage::robot_paths(positions),
                                                                    kStorageNearPath_m, kStorageRobotRadius_m);
     }
   }

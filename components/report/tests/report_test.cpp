@@ -261,19 +261,6 @@ TEST(TruthScores, StorageIsScoredAgainstTheRobotsPathsOnePerRobot) {
   EXPECT_DOUBLE_EQ(scores.storage_blocking->near_path_m2, 0.0);
 }
 
-TEST(TruthScores, RobotPathsSplitInterleavedRobots) {
-  std::vector<Eigen::Vector2d> positions;
-  for (int i = 0; i < 5; ++i) {
-    positions.emplace_back(i, 0.0);
-    positions.emplace_back(i, 10.0);
-  }
-  const auto paths = robot_paths(positions, kPathStep_m);
-  ASSERT_EQ(paths.size(), 2u);
-  EXPECT_EQ(paths[0].size(), 5u);
-  EXPECT_EQ(paths[1].size(), 5u);
-  EXPECT_DOUBLE_EQ(paths[1].back().y(), 10.0);
-}
-
 TEST(TruthScores, ADeclutteredMapOfAnotherOccupancyVersionIsNotScored) {
   SemanticMap map = perfect_map(orkla());
   map.decluttered_input_version = 2;  // made from an older occupancy map than the one kept

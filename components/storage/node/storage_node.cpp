@@ -1,5 +1,6 @@
 // The storage component. In: semmap/decluttered (the declutter component's map), and when they are
-// published semmap/flow (the CLiFF-map) and semmap/pick_slots. Runs find_storage on the newest of
+// published semmap/flow (the CLiFF-map), semmap/pick_slots and semmap/poses (the keyframe poses:
+// the paths the robots drove, kept free of storage). Runs find_storage on the newest of
 // each, at most every period_s, once a decluttered map has arrived. Out: semmap/storage
 // (StorageRegions, map-like), published when the suggestion changes; on stop, out_dir/storage.json,
 // .geojson, storage_mask.yaml + .pgm and storage.png when out_dir is given.
@@ -9,6 +10,7 @@
 #include <semmap/msg/FlowMapPubSubTypes.h>
 #include <semmap/msg/PickSlotsPubSubTypes.h>
 #include <semmap/msg/StorageRegionsPubSubTypes.h>
+#include <semmap/msg/TrajectoryPubSubTypes.h>
 
 #include <atomic>
 #include <chrono>
@@ -26,6 +28,7 @@
 #include "semmap/runtime/worker.hpp"
 #include "semmap/runtime/writer.hpp"
 #include "semmap/storage/storage_output.hpp"
+#include "semmap/storage/robot_paths.hpp"
 #include "semmap/storage/storage_params.hpp"
 #include "semmap/storage/storage_render.hpp"
 
@@ -40,6 +43,7 @@ class StorageNode : public runtime::Component {
     // A day at most: a larger period overflows the steady clock's duration (1e300 s did).
     params.check(require_in_range("period_s", period_s_, 0.0, 86400.0));
     use_pick_slots_ = params.optional("use_pick_slots", use_pick_slots_);
+    use_poses_ = params.optional("use_poses", use_poses_);
     if (params.has("out_dir")) out_dir_ = params.resolve_path(params.required<std::string>("out_dir"));
   }
 
@@ -71,6 +75,18 @@ class StorageNode : public runtime::Component {
           },
           context.robot_id, failed);
     }
+    if (use_poses_) {
+      poses_reader_ = std::make_unique<runtime::Reader<msg::TrajectoryPubSubType>>(
+          context, runtime::topics::kPoses,
+          [this](const msg::Trajectory& m) {
+            std::vector<Eigen::Vector2d> positions;
+            positions.reserve(m.poses().size());
+            for (const PoseStamped& pose : runtime::from_msg(m)) positions.push_back(pose.T_frame_body.translation().head<2>());
+            std::vector<RobotPath> paths = robot_paths(positions);
+            update([&] { inputs_.paths = std::move(paths); });
+          },
+          context.robot_id, failed);
+    }
     context.logger.info("clearance " + format_number(options_.clearance_m) + " m, busy " +
                         format_number(100 * options_.busy_share) + " %, at most every " + format_number(period_s_) +
                         " s" + (out_dir_.empty() ? "" : ", writing to " + out_dir_));
@@ -81,6 +97,7 @@ class StorageNode : public runtime::Component {
     map_reader_.reset();
     flow_reader_.reset();
     slots_reader_.reset();
+    poses_reader_.reset();
     {
       std::lock_guard<std::mutex> lock(mutex_);
       stopping_ = true;  // the worker runs on inputs still waiting, publishes, writes, then ends
@@ -100,6 +117,7 @@ class StorageNode : public runtime::Component {
     std::int64_t stamp_ns = 0;
     std::optional<FlowInput> flow;
     std::vector<PickSlot> slots;
+    std::vector<RobotPath> paths;  // map frame, one per robot
   };
 
   template <class Change>
@@ -149,7 +167,8 @@ class StorageNode : public runtime::Component {
   }
 
   void suggest(const Inputs& inputs) {
-    StorageResult result = find_storage(*inputs.map, inputs.flow, inputs.slots, options_);
+    StorageResult result =
+        find_storage(*inputs.map, inputs.flow, inputs.slots, options_, default_resource_limits(), inputs.paths);
     ++runs_;
     msg::StorageRegions m;
     m.robot_id(context_->robot_id);
@@ -175,6 +194,7 @@ class StorageNode : public runtime::Component {
   StorageOptions options_;
   double period_s_ = 5.0;
   bool use_pick_slots_ = true;
+  bool use_poses_ = true;
   std::string out_dir_;
   runtime::ComponentContext* context_ = nullptr;
   std::mutex mutex_;
@@ -188,6 +208,7 @@ class StorageNode : public runtime::Component {
   std::unique_ptr<runtime::Reader<msg::DeclutteredGridPubSubType>> map_reader_;
   std::unique_ptr<runtime::Reader<msg::FlowMapPubSubType>> flow_reader_;
   std::unique_ptr<runtime::Reader<msg::PickSlotsPubSubType>> slots_reader_;
+  std::unique_ptr<runtime::Reader<msg::TrajectoryPubSubType>> poses_reader_;
   std::unique_ptr<runtime::Writer<msg::StorageRegionsPubSubType>> storage_writer_;
   runtime::Worker worker_;
   std::atomic<std::uint64_t> runs_{0};

@@ -1,4 +1,5 @@
 #include "semmap/storage/reachability.hpp"
+#include "semmap/storage/robot_paths.hpp"
 
 #include <gtest/gtest.h>
 
@@ -53,6 +54,19 @@ TEST(Reachability, APocketSmallerThanTheMinimumIsNotCountedAndBadInputIsRefused)
   EXPECT_THROW(ReachabilityCheck(g, 0.5, 1.0).change(std::vector<std::uint8_t>(5, 0)), std::invalid_argument);
   EXPECT_THROW(ReachabilityCheck(g, -0.1, 1.0), std::invalid_argument);
   EXPECT_THROW(ReachabilityCheck(g, 0.5, NAN), std::invalid_argument);
+}
+
+TEST(RobotPaths, InterleavedRobotsBecomeOnePathEach) {
+  std::vector<Eigen::Vector2d> positions;
+  for (int i = 0; i < 5; ++i) {
+    positions.emplace_back(i, 0.0);
+    positions.emplace_back(i, 10.0);
+  }
+  const auto paths = robot_paths(positions);
+  ASSERT_EQ(paths.size(), 2u);
+  EXPECT_EQ(paths[0].size(), 5u);
+  EXPECT_EQ(paths[1].size(), 5u);
+  EXPECT_DOUBLE_EQ(paths[1].back().y(), 10.0);
 }
 
 }  // namespace

@@ -39,12 +39,10 @@ struct FlowAgreement {
 inline constexpr double kFlowPathDistance_m = 1.0;
 inline constexpr double kFlowAngleTolerance_deg = 30.0;
 
-// Storage near the robots' paths: the keyframe positions in the world frame, cut into one chain per
-// robot (each position joins the chain whose last position is nearest within kPathStep_m: the
-// fleet's poses interleave its robots in stamp order).
+// Storage near the robots' paths: the keyframe positions in the world frame, one path per robot
+// (storage::robot_paths).
 inline constexpr double kStorageNearPath_m = 1.0;
 inline constexpr double kStorageRobotRadius_m = 0.5;
-inline constexpr double kPathStep_m = 3.0;
 
 struct TruthScores {
   std::optional<shelves::SlotEvaluation> pick_slots;       // against every slot of the world
@@ -59,8 +57,6 @@ struct TruthScores {
   std::optional<PlacesAgreement> places;  // when some scan could be placed
 };
 
-// Positions in stamp order cut into chains (see kPathStep_m).
-std::vector<std::vector<Eigen::Vector2d>> robot_paths(const std::vector<Eigen::Vector2d>& positions_m, double step_m);
 
 // A slot's centre lies 0.6 m (half a pallet depth) behind the rack face the lidar sees.
 inline constexpr double kSeenSlotRadius_m = 1.0;
