@@ -110,6 +110,37 @@ std::vector<Segment> split_too_deep(Segment s, const ShelfOptions& o, std::vecto
   return pieces;
 }
 
+// Goods edges at the gap between two pallets of one bay stand like poles halfway between two
+// frames, and pallets stand at the same places on every beam level, so those edges span the rack's
+// height like frames do. Half the spacing then fits every pole, and wins. But goods hide frames at
+// random, so on a true lattice every other point holds about as many poles as the rest; when one
+// half holds under kHalfBayPoleRatio of the other's, the bays are twice as long and the minority
+// are goods edges (measured on tuning world narrow/2: 0.19-0.50 where the true bays were twice as
+// long, 0.87-0.96 where they were not). nullopt: keep the lattice.
+constexpr double kHalfBayPoleRatio = 0.6;
+std::optional<BayLattice> without_half_bays(const std::vector<double>& u, const BayLattice& lattice,
+                                            const BayLatticeOptions& o) {
+  const double doubled_m = 2.0 * lattice.spacing_m;
+  if (doubled_m > o.max_spacing_m) return std::nullopt;
+  std::size_t count[2] = {0, 0};
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    if (!lattice.on_lattice[i]) continue;
+    const long k = std::lround((u[i] - lattice.phase_m) / lattice.spacing_m);
+    ++count[((k % 2) + 2) % 2];
+  }
+  const int majority = count[0] >= count[1] ? 0 : 1;
+  if (count[majority] < 4 ||
+      !(static_cast<double>(count[1 - majority]) < kHalfBayPoleRatio * static_cast<double>(count[majority]))) {
+    return std::nullopt;
+  }
+  std::optional<BayLattice> doubled = fit_bay_lattice(u, o, doubled_m);
+  if (!doubled) return std::nullopt;
+  // The doubled lattice must stand on the majority's poles, not on the goods edges.
+  const double majority_phase_m = lattice.phase_m + majority * lattice.spacing_m;
+  if (std::abs(std::remainder(doubled->phase_m - majority_phase_m, doubled->spacing_m)) > o.tolerance_m) return std::nullopt;
+  return doubled;
+}
+
 struct RackCandidate {
   Segment segment;     // every pole of the group; lattice.on_lattice says which are the rack's
   BayLattice lattice;
@@ -193,7 +224,10 @@ RackGrouping group_racks(const std::vector<Pole>& poles, double axis_yaw, const 
   for (Segment& s : segments) {
     std::vector<double> u;
     for (const auto& p : s.poles_m) u.push_back((p - s.origin_m).dot(along(s.yaw_rad)));
-    const std::optional<BayLattice> lattice = fit_bay_lattice(u, lattice_options, options.pole_spacing_m);
+    std::optional<BayLattice> lattice = fit_bay_lattice(u, lattice_options, options.pole_spacing_m);
+    if (lattice && !options.pole_spacing_m) {
+      if (std::optional<BayLattice> doubled = without_half_bays(u, *lattice, lattice_options)) lattice = doubled;
+    }
     if (!lattice) {
       grouping.notes.push_back("a group of " + std::to_string(s.poles_m.size()) + " poles without a regular spacing dropped");
       for (const auto& p : s.poles_m) grouping.other_poles_m.push_back(p);
