@@ -20,6 +20,7 @@ std::optional<OptionError> PoleOptions::Validate() const {
   if (auto e = require_in_range("min_pole_points", min_pole_points, 1, 1000000)) return e;
   if (auto e = require_non_negative("merge_m", merge_m)) return e;
   if (auto e = require_positive("band_cell_m", band_cell_m)) return e;
+  if (auto e = require_in_range("floor_tolerance_m", floor_tolerance_m, 0.0, h_min_m)) return e;
   return std::nullopt;
 }
 
@@ -33,18 +34,21 @@ PoleDetection detect_poles(const std::vector<Eigen::Vector3f>& points, const Pol
   if (!out.floor) return out;
   candidates = {};
 
-  std::unordered_set<std::uint64_t> cells;
-  for (const auto& p : points) {
-    const double h = out.floor->height_m(p.cast<double>());
-    if (!(h > options.h_min_m && h < options.h_max_m)) continue;
-    out.band.push_back(p);
+  std::unordered_set<std::uint64_t> cells, floor_cells;
+  const auto add_cell = [&](const Eigen::Vector3f& p, std::unordered_set<std::uint64_t>& seen, std::vector<Eigen::Vector2f>& centres) {
     const auto cx = static_cast<std::int32_t>(std::floor(p.x() / options.band_cell_m));
     const auto cy = static_cast<std::int32_t>(std::floor(p.y() / options.band_cell_m));
     const std::uint64_t key = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) << 32) | static_cast<std::uint32_t>(cy);
-    if (cells.insert(key).second) {
-      out.band_cells_m.emplace_back(static_cast<float>((cx + 0.5) * options.band_cell_m),
-                                    static_cast<float>((cy + 0.5) * options.band_cell_m));
+    if (seen.insert(key).second) {
+      centres.emplace_back(static_cast<float>((cx + 0.5) * options.band_cell_m), static_cast<float>((cy + 0.5) * options.band_cell_m));
     }
+  };
+  for (const auto& p : points) {
+    const double h = out.floor->height_m(p.cast<double>());
+    if (std::abs(h) <= options.floor_tolerance_m) add_cell(p, floor_cells, out.floor_cells_m);
+    if (!(h > options.h_min_m && h < options.h_max_m)) continue;
+    out.band.push_back(p);
+    add_cell(p, cells, out.band_cells_m);
   }
 
   const std::vector<ShapeClass> classes = classify_shapes(out.band, options.shape);

@@ -110,35 +110,43 @@ std::vector<Segment> split_too_deep(Segment s, const ShelfOptions& o, std::vecto
   return pieces;
 }
 
-// Goods edges at the gap between two pallets of one bay stand like poles halfway between two
-// frames, and pallets stand at the same places on every beam level, so those edges span the rack's
-// height like frames do. Half the spacing then fits every pole, and wins. But goods hide frames at
-// random, so on a true lattice every other point holds about as many poles as the rest; when one
-// half holds under kHalfBayPoleRatio of the other's, the bays are twice as long and the minority
-// are goods edges (measured on tuning world narrow/2: 0.19-0.50 where the true bays were twice as
-// long, 0.87-0.96 where they were not). nullopt: keep the lattice.
-constexpr double kHalfBayPoleRatio = 0.6;
-std::optional<BayLattice> without_half_bays(const std::vector<double>& u, const BayLattice& lattice,
-                                            const BayLatticeOptions& o) {
-  const double doubled_m = 2.0 * lattice.spacing_m;
-  if (doubled_m > o.max_spacing_m) return std::nullopt;
-  std::size_t count[2] = {0, 0};
-  for (std::size_t i = 0; i < u.size(); ++i) {
-    if (!lattice.on_lattice[i]) continue;
-    const long k = std::lround((u[i] - lattice.phase_m) / lattice.spacing_m);
-    ++count[((k % 2) + 2) % 2];
+// Goods edges at the gaps between the pallets of one bay stand like poles between two frames, and
+// pallets stand at the same places on every beam level, so those edges span the rack's height
+// like frames do. A half or a third of the spacing then fits every pole, and wins. But goods hide
+// frames at random, so on a true lattice every residue class of its points (every other point, or
+// every third) holds about as many poles as the others; when one class holds the most and every
+// other class under kShortBayPoleRatio of its poles, the bays are that many times as long and the
+// others are goods edges (tuning world narrow/2: 0.19-0.50 where the true bays were twice as long,
+// 0.87-0.96 where they were not). nullopt: keep the lattice.
+constexpr double kShortBayPoleRatio = 0.6;
+std::optional<BayLattice> without_short_bays(const std::vector<double>& u, const BayLattice& lattice,
+                                             const BayLatticeOptions& o) {
+  for (int multiple : {2, 3}) {
+    const double longer_m = multiple * lattice.spacing_m;
+    if (longer_m > o.max_spacing_m) continue;
+    std::vector<std::size_t> count(static_cast<std::size_t>(multiple), 0);
+    for (std::size_t i = 0; i < u.size(); ++i) {
+      if (!lattice.on_lattice[i]) continue;
+      const long k = std::lround((u[i] - lattice.phase_m) / lattice.spacing_m);
+      ++count[static_cast<std::size_t>(((k % multiple) + multiple) % multiple)];
+    }
+    const auto majority = static_cast<int>(std::max_element(count.begin(), count.end()) - count.begin());
+    bool others_few = count[static_cast<std::size_t>(majority)] >= 4;
+    for (int c = 0; c < multiple; ++c) {
+      if (c != majority && !(static_cast<double>(count[static_cast<std::size_t>(c)]) <
+                             kShortBayPoleRatio * static_cast<double>(count[static_cast<std::size_t>(majority)]))) {
+        others_few = false;
+      }
+    }
+    if (!others_few) continue;
+    std::optional<BayLattice> longer = fit_bay_lattice(u, o, longer_m);
+    if (!longer) continue;
+    // The longer lattice must stand on the majority's poles, not on the goods edges.
+    const double majority_phase_m = lattice.phase_m + majority * lattice.spacing_m;
+    if (std::abs(std::remainder(longer->phase_m - majority_phase_m, longer->spacing_m)) > o.tolerance_m) continue;
+    return longer;
   }
-  const int majority = count[0] >= count[1] ? 0 : 1;
-  if (count[majority] < 4 ||
-      !(static_cast<double>(count[1 - majority]) < kHalfBayPoleRatio * static_cast<double>(count[majority]))) {
-    return std::nullopt;
-  }
-  std::optional<BayLattice> doubled = fit_bay_lattice(u, o, doubled_m);
-  if (!doubled) return std::nullopt;
-  // The doubled lattice must stand on the majority's poles, not on the goods edges.
-  const double majority_phase_m = lattice.phase_m + majority * lattice.spacing_m;
-  if (std::abs(std::remainder(doubled->phase_m - majority_phase_m, doubled->spacing_m)) > o.tolerance_m) return std::nullopt;
-  return doubled;
+  return std::nullopt;
 }
 
 struct RackCandidate {
@@ -226,7 +234,10 @@ RackGrouping group_racks(const std::vector<Pole>& poles, double axis_yaw, const 
     for (const auto& p : s.poles_m) u.push_back((p - s.origin_m).dot(along(s.yaw_rad)));
     std::optional<BayLattice> lattice = fit_bay_lattice(u, lattice_options, options.pole_spacing_m);
     if (lattice && !options.pole_spacing_m) {
-      if (std::optional<BayLattice> doubled = without_half_bays(u, *lattice, lattice_options)) lattice = doubled;
+      // Repeated: a sixth of the bays is half of a third.
+      for (int n = 0; n < 2; ++n) {
+        if (std::optional<BayLattice> longer = without_short_bays(u, *lattice, lattice_options)) lattice = longer;
+      }
     }
     if (!lattice) {
       grouping.notes.push_back("a group of " + std::to_string(s.poles_m.size()) + " poles without a regular spacing dropped");
@@ -264,9 +275,10 @@ std::optional<OptionError> ShelfOptions::Validate() const {
   if (auto e = require_in_range("max_inferred_end_bays", max_inferred_end_bays, 0, 100)) return e;
   if (auto e = require_non_negative("max_bridge_m", max_bridge_m)) return e;
   if (auto e = require_non_negative("max_structure_gap_m", max_structure_gap_m)) return e;
-  if (auto e = require_in_range("common_spacing_share", common_spacing_share, 0.0, 1.0)) return e;
   if (auto e = require_non_negative("wall_clearance_m", wall_clearance_m)) return e;
   if (auto e = require_in_range("blocked_face_share", blocked_face_share, 0.0, 1.0)) return e;
+  if (auto e = require_in_range("open_face_free_share", open_face_free_share, 0.0, 1.0)) return e;
+  if (auto e = require_in_range("max_free_strip_m", max_free_strip_m, 0.5, 20.0)) return e;
   if (auto e = require_in_range("snap_angle_rad", snap_angle_rad, 0.0, M_PI / 4)) return e;
   if (!(lattice.min_spacing_m > 0 && lattice.min_spacing_m < lattice.max_spacing_m)) {
     return OptionError{"lattice.min_spacing_m", "must be > 0 and below lattice.max_spacing_m"};
@@ -309,6 +321,7 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
   out.points_in_band = pd.band.size();
   out.pole_points = pd.pole_points;
   out.band_cells_m = std::move(pd.band_cells_m);
+  const std::vector<Eigen::Vector2f> floor_cells_m = std::move(pd.floor_cells_m);
   std::vector<Pole> poles;
   std::size_t short_poles = 0;
   for (const Pole& p : pd.poles) {
@@ -352,24 +365,13 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
   out.other_poles_m.insert(out.other_poles_m.end(), grouping.other_poles_m.begin(), grouping.other_poles_m.end());
   out.notes.insert(out.notes.end(), grouping.notes.begin(), grouping.notes.end());
   std::vector<RackCandidate>& racks = grouping.racks;
-  // The warehouse's common spacing (the median over the racks, each counted by its poles on the
-  // lattice) is a prior for each rack: a rack whose few poles fit a fraction of it as well (goods
-  // edges at the gaps between pallets look like poles a third of a bay apart) takes it when it
-  // explains nearly as many of its poles.
+  // Each rack keeps its own spacing (racks of one site differ); the site's most common one (the
+  // median over the racks, each counted by its poles on the lattice) is reported. A prior towards
+  // it was dropped: where a rack's spacing differs, it pulled the rack to the wrong one, and the
+  // short-bay test above catches the goods edges it was for (docs/methods/shelves.md).
   std::vector<double> spacings;
   for (const RackCandidate& r : racks) spacings.insert(spacings.end(), r.lattice.poles_on, r.lattice.spacing_m);
   out.pole_spacing_m = options.pole_spacing_m.value_or(median(spacings));
-  if (!options.pole_spacing_m && out.pole_spacing_m > 0) {
-    for (RackCandidate& r : racks) {
-      if (std::abs(r.lattice.spacing_m - out.pole_spacing_m) < options.lattice.tolerance_m) continue;
-      std::vector<double> u;
-      for (const auto& p : r.segment.poles_m) u.push_back((p - r.segment.origin_m).dot(along(r.segment.yaw_rad)));
-      const std::optional<BayLattice> common = fit_bay_lattice(u, lattice_options, out.pole_spacing_m);
-      if (common && static_cast<double>(common->poles_on) >= options.common_spacing_share * static_cast<double>(r.lattice.poles_on)) {
-        r.lattice = *common;
-      }
-    }
-  }
   // From here on a rack's poles are those on its lattice.
   for (RackCandidate& r : racks) {
     std::vector<Eigen::Vector2d> on;
@@ -402,6 +404,49 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
     }
     return static_cast<double>(covered) / steps;
   };
+  // The share of a face's length along which free floor was seen: floor points and nothing in the
+  // band over kFreeStripShare of the strip from 0.3 m to the aisle width beyond the face. Behind a
+  // single rack against a wall, the wall and the floor the rack hides are not free; an aisle is.
+  const BandCells floor_cells(floor_cells_m, out.band_cell_m);
+  const double free_strip_m = std::min(out.aisle_width_m, options.max_free_strip_m);
+  constexpr double kFreeStripShare = 0.7;  // people, clutter and unseen patches cover the rest
+  const auto free_share = [&](const Segment& s, double v_face, double sign, double u_lo, double u_hi) {
+    const double cell = out.band_cell_m;
+    const int steps = std::max(1, static_cast<int>((u_hi - u_lo) / cell));
+    int free_steps = 0;
+    for (int k = 0; k < steps; ++k) {
+      const double u = u_lo + (k + 0.5) * (u_hi - u_lo) / steps;
+      int cells = 0, free_cells = 0;
+      for (double beyond = 0.3; beyond <= 0.3 + free_strip_m + 1e-9; beyond += cell) {
+        const Eigen::Vector2d p = s.origin_m + along(s.yaw_rad) * u + across(s.yaw_rad) * (v_face + sign * beyond);
+        ++cells;
+        free_cells += floor_cells.contains(p) && !band_cells.contains(p);
+      }
+      free_steps += free_cells >= kFreeStripShare * cells;
+    }
+    return static_cast<double>(free_steps) / steps;
+  };
+  // The share of a face's length beyond which anything at all was seen (floor or structure) within
+  // kOutsideSearch_m: none is outside the building, a wall row taken into a rack. An aisle the
+  // robot never drove shows the next rack or the floor somewhere along it.
+  constexpr double kOutsideSearch_m = 6.0;
+  const auto seen_share = [&](const Segment& s, double v_face, double sign, double u_lo, double u_hi) {
+    const double cell = out.band_cell_m;
+    const int steps = std::max(1, static_cast<int>((u_hi - u_lo) / cell));
+    int seen_steps = 0;
+    for (int k = 0; k < steps; ++k) {
+      const double u = u_lo + (k + 0.5) * (u_hi - u_lo) / steps;
+      for (double beyond = 0.3; beyond <= kOutsideSearch_m; beyond += cell) {
+        const Eigen::Vector2d p = s.origin_m + along(s.yaw_rad) * u + across(s.yaw_rad) * (v_face + sign * beyond);
+        if (floor_cells.contains(p) || band_cells.contains(p)) {
+          ++seen_steps;
+          break;
+        }
+      }
+    }
+    return static_cast<double>(seen_steps) / steps;
+  };
+  constexpr double kOutsideSeenShare = 0.2;
   const double max_depth = max_rack_depth(options);
   int rack_number = 0;
   for (const RackCandidate& r : racks) {
@@ -453,23 +498,37 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
       double v_face;
       double sign;
       const char* side;
-      double blocked;  // share of the face's length
+      double blocked;  // share of the face's length with structure right beyond it
+      double free;     // share of the face's length with free floor seen an aisle wide beyond it
+      double seen;     // share of the face's length with anything seen beyond it
     };
     std::vector<Face> faces;
     for (const auto& [row, sign, side] : {std::tuple{&rows.back(), +1.0, "left"}, {&rows.front(), -1.0, "right"}}) {
       const double v_face = row->v_m + sign * options.pole_width_m / 2;
-      faces.push_back({v_face, sign, side, blocked_share(s, v_face, sign, u_lo, u_hi)});
+      faces.push_back({v_face, sign, side, blocked_share(s, v_face, sign, u_lo, u_hi), free_share(s, v_face, sign, u_lo, u_hi),
+                       seen_share(s, v_face, sign, u_lo, u_hi)});
     }
     std::vector<Face> open;
+    // A double rack's faces are open unless structure stands right beyond them or nothing was seen
+    // beyond (outside the building): an aisle the robot never drove shows little floor (a lidar
+    // sees the floor from a few metres away only). A single rack has a back: its open face is the
+    // one along which free floor was seen (behind it, the wall and the floor it hides are not).
     for (const Face& f : faces) {
-      if (f.blocked < options.blocked_face_share) open.push_back(f);
+      const bool reachable = rack.double_sided ? f.seen >= kOutsideSeenShare : f.free >= options.open_face_free_share;
+      if (f.blocked < options.blocked_face_share && reachable) open.push_back(f);
     }
-    // A single rack has one open face, and a rack is there to be reached: the freer face stays
-    // open even when structure seems to run along both (ghosts of a misaligned pass in the map).
-    const Face& freer = faces[0].blocked <= faces[1].blocked ? faces[0] : faces[1];
+    // A single rack has one open face, and a rack is there to be reached: where the rule leaves
+    // none (or both of a single rack), the face with more free floor seen along it is open, and on
+    // a tie the one with less structure right beyond it (ghosts of a misaligned pass in the map).
+    const auto more_open = [](const Face& a, const Face& b) {
+      if (std::abs(a.free - b.free) > 0.1) return a.free > b.free;
+      return a.blocked <= b.blocked;
+    };
+    const Face& freer = more_open(faces[0], faces[1]) ? faces[0] : faces[1];
     if ((!rack.double_sided && open.size() != 1) || open.empty()) {
       if (open.empty()) {
-        out.notes.push_back("rack " + rack.name + ": structure along both faces; the freer (" + freer.side + ", " +
+        out.notes.push_back("rack " + rack.name + ": no face with free floor along it and nothing right beyond; the " +
+                            freer.side + " (" + format_number(std::round(100 * freer.free)) + " % free, " +
                             format_number(std::round(100 * freer.blocked)) + " % covered) taken as open");
       }
       open = {freer};

@@ -24,6 +24,7 @@ struct PoleOptions {
   double merge_m = 0.1;          // stacked clusters this near in x-y are one pole (a pole width: the edges of two
                                  // pallets side by side, 0.15-0.2 m apart, must stay two)
   double band_cell_m = 0.1;      // the overlay's top view of the band
+  double floor_tolerance_m = 0.1;  // points this near the floor are floor seen (free floor where nothing stands in the band)
 
   std::optional<OptionError> Validate() const;
 };
@@ -40,6 +41,7 @@ struct PoleDetection {
   std::vector<Pole> poles;
   std::size_t pole_points = 0;
   std::vector<Eigen::Vector2f> band_cells_m;
+  std::vector<Eigen::Vector2f> floor_cells_m;  // band_cell_m cells with floor points
 };
 
 // points: finite, map frame. Throws std::invalid_argument naming the field for bad options.

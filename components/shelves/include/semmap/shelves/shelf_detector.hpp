@@ -35,13 +35,16 @@ struct ShelfOptions {
   int min_rack_poles = 4;         // fewer: too small to be a rack
   double row_gap_m = 0.35;        // poles within this across the rack form one row
   int max_inferred_end_bays = 2;  // bays added at a rack's end where its structure runs on past the last pole seen
-  double common_spacing_share = 0.5;  // a rack takes the warehouse's common spacing when it explains this share
-                                      // of the poles its own best spacing does
   double max_structure_gap_m = 1.0;  // "runs on": no stretch longer than this without structure (an aisle is wider)
   double max_bridge_m = 12.0;     // poles of one row further apart than w_a still link, up to this, where the
                                   // rack's structure runs on between them (goods hid the poles between)
   double wall_clearance_m = 0.8;  // a face with structure within this beyond it is not accessible ...
   double blocked_face_share = 0.8;  // ... when the structure runs along this share of its length (a wall)
+  // A face is open only where free floor was seen along it: floor points and nothing in the band,
+  // over most (kFreeStripShare) of a strip from 0.3 m to an aisle's width (w_a, at most
+  // max_free_strip_m) beyond the face, along at least this share of the face's length.
+  double open_face_free_share = 0.5;
+  double max_free_strip_m = 1.5;
   double snap_angle_rad = 0.26;   // 15 deg: racks this close to the dominant direction take it
 
   std::optional<OptionError> Validate() const;
