@@ -119,6 +119,9 @@ std::vector<Segment> split_too_deep(Segment s, const ShelfOptions& o, std::vecto
 // others are goods edges (tuning world narrow/2: 0.19-0.50 where the true bays were twice as long,
 // 0.87-0.96 where they were not). nullopt: keep the lattice.
 constexpr double kShortBayPoleRatio = 0.6;
+// Fewer poles in the strongest class prove nothing: goods hide 4 of 6 poles unevenly by chance
+// (a 20 s map of coop_like had a rack of 2 m bays with 6 poles taken for 4 m bays).
+constexpr std::size_t kShortBayMinPoles = 8;
 std::optional<BayLattice> without_short_bays(const std::vector<double>& u, const BayLattice& lattice,
                                              const BayLatticeOptions& o) {
   for (int multiple : {2, 3}) {
@@ -131,7 +134,7 @@ std::optional<BayLattice> without_short_bays(const std::vector<double>& u, const
       ++count[static_cast<std::size_t>(((k % multiple) + multiple) % multiple)];
     }
     const auto majority = static_cast<int>(std::max_element(count.begin(), count.end()) - count.begin());
-    bool others_few = count[static_cast<std::size_t>(majority)] >= 4;
+    bool others_few = count[static_cast<std::size_t>(majority)] >= kShortBayMinPoles;
     for (int c = 0; c < multiple; ++c) {
       if (c != majority && !(static_cast<double>(count[static_cast<std::size_t>(c)]) <
                              kShortBayPoleRatio * static_cast<double>(count[static_cast<std::size_t>(majority)]))) {
@@ -366,12 +369,26 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
   out.notes.insert(out.notes.end(), grouping.notes.begin(), grouping.notes.end());
   std::vector<RackCandidate>& racks = grouping.racks;
   // Each rack keeps its own spacing (racks of one site differ); the site's most common one (the
-  // median over the racks, each counted by its poles on the lattice) is reported. A prior towards
-  // it was dropped: where a rack's spacing differs, it pulled the rack to the wrong one, and the
-  // short-bay test above catches the goods edges it was for (docs/methods/shelves.md).
+  // median over the racks, each counted by its poles on the lattice) is reported, and is a prior
+  // only for a rack with too few poles to tell its own (fewer than kShortBayMinPoles on its
+  // lattice: a short run's map): it takes the common spacing when that explains half as many of
+  // its poles. For every rack, the prior pulled racks of another spacing to the wrong one
+  // (docs/methods/shelves.md).
   std::vector<double> spacings;
   for (const RackCandidate& r : racks) spacings.insert(spacings.end(), r.lattice.poles_on, r.lattice.spacing_m);
   out.pole_spacing_m = options.pole_spacing_m.value_or(median(spacings));
+  if (!options.pole_spacing_m && out.pole_spacing_m > 0) {
+    for (RackCandidate& r : racks) {
+      if (r.lattice.poles_on >= kShortBayMinPoles ||
+          std::abs(r.lattice.spacing_m - out.pole_spacing_m) < options.lattice.tolerance_m) {
+        continue;
+      }
+      std::vector<double> u;
+      for (const auto& p : r.segment.poles_m) u.push_back((p - r.segment.origin_m).dot(along(r.segment.yaw_rad)));
+      const std::optional<BayLattice> common = fit_bay_lattice(u, lattice_options, out.pole_spacing_m);
+      if (common && 2 * common->poles_on >= r.lattice.poles_on) r.lattice = *common;
+    }
+  }
   // From here on a rack's poles are those on its lattice.
   for (RackCandidate& r : racks) {
     std::vector<Eigen::Vector2d> on;
