@@ -386,7 +386,10 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
       std::vector<double> u;
       for (const auto& p : r.segment.poles_m) u.push_back((p - r.segment.origin_m).dot(along(r.segment.yaw_rad)));
       const std::optional<BayLattice> common = fit_bay_lattice(u, lattice_options, out.pole_spacing_m);
-      if (common && 2 * common->poles_on >= r.lattice.poles_on) r.lattice = *common;
+      if (common && 2 * common->poles_on >= r.lattice.poles_on &&
+          static_cast<int>(common->poles_on) >= options.min_rack_poles) {
+        r.lattice = *common;
+      }
     }
   }
   // From here on a rack's poles are those on its lattice.
