@@ -67,15 +67,16 @@ PY
         --poses "$d/sim/robot1/poses.tum" --out "$d/storage" > "$d/storage.log" 2>&1
     storage=$($semmap eval-storage "$d/storage/storage_mask.yaml" --truth "$gt" --tracks "$d/sim/people/tracks.csv" \
         --poses "$d/sim/robot1/poses.tum" --json)
+    # The ARI at the labels' count ends the "aisle:" line; "-" where no cut gives that many.
     places=$($semmap places --scans "$d/sim/robot1/scans" --every "$every" --delta 0.2 --out "$d/places" \
-        --labels "$d/sim/robot1/places.csv" 2> /dev/null | grep -E '^aisle: ' | sed -E 's/.*: ([-0-9.]+)$/\1/')
+        --labels "$d/sim/robot1/places.csv" 2> /dev/null | grep -E '^aisle: ' | grep -oE ': [-0-9.]+$' | cut -c3- || true)
     row=$(python3 -c "
 import json, sys
 s, dc, st = (json.loads(a) for a in sys.argv[1:4])
 clutter = '%.3f' % dc['clutter_removed_share'] if dc['clutter_cells'] > 0 else '-'  # a world without clutter
 print('| $kind | $seed | %.3f | %.3f | %s | %.1f | %.2f | %.1f (%.1f) | %.2f | %s |' % (
     s['f1'], dc['structure_kept_share'], clutter, st['storage_m2'], st['near_path_m2'],
-    st['reachable_m2'], st['reachable_with_storage_m2'], st['cut_off_m2'], sys.argv[4]))" "$shelves" "$declutter" "$storage" "${places:-nan}")
+    st['reachable_m2'], st['reachable_with_storage_m2'], st['cut_off_m2'], sys.argv[4]))" "$shelves" "$declutter" "$storage" "${places:--}")
     echo "$row" >&2
     rows+=("$row")
   done

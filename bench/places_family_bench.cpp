@@ -7,6 +7,7 @@
 //   (bench/family_places.sh simulates the generated worlds; docs/methods/places.md, "Evaluation")
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -93,7 +94,9 @@ int main(int argc, char** argv) {
     d.name = run;
     std::map<std::string, std::vector<std::string>> names;
     for (std::size_t i = 0; i < files.size(); i += static_cast<std::size_t>(every)) {
-      const auto row = labels.by_seq.find(std::stoull(files[i].stem().string()));
+      const std::string stem = files[i].stem().string();
+      if (stem.empty() || stem.find_first_not_of("0123456789") != std::string::npos) continue;  // not NNNNNN.pcd
+      const auto row = labels.by_seq.find(std::stoull(stem));
       if (row == labels.by_seq.end()) continue;
       const semmap::PointCloud scan = semmap::read_pcd(files[i].string());
       d.ndt.push_back(semmap::places::ndt_histogram(scan, ndt_options).bins);

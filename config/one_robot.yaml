@@ -69,7 +69,6 @@ robots:
       - name: places
         type: places
         params:
-          delta: 0.1
           scan_every: 5
           period_s: 2
           out_dir: ../output/one_robot/places

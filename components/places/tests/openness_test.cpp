@@ -78,6 +78,14 @@ TEST(Openness, InAnOpenHallNoDirectionEndsNear) {
 TEST(Openness, DoesNotDependOnTheHeading) {
   const OpennessOptions o;
   const Eigen::VectorXd unturned = openness_histogram(aisle_scan());
+  // Turned by whole sectors, every sector's free range moves to another sector unchanged: the same
+  // shares, up to the few sectors whose nearest return lies on a sector edge, which float rounding
+  // moves across it (each moves 2/72 of L1; at most four here).
+  for (int k = 0; k < o.azimuth_sectors; k += 5) {
+    const double yaw_rad = k * 2 * M_PI / o.azimuth_sectors;
+    const Eigen::VectorXd turned = openness_histogram(rotated(aisle_scan(), yaw_rad));
+    EXPECT_LE((turned - unturned).lpNorm<1>(), 8.0 / o.azimuth_sectors + 1e-12) << k;
+  }
   for (double yaw_deg = 0; yaw_deg < 360; yaw_deg += 7) {
     const Eigen::VectorXd turned = openness_histogram(rotated(aisle_scan(), yaw_deg * M_PI / 180));
     // A bin's sectors form four arcs (the aisle is symmetric); turning moves each arc end by at most

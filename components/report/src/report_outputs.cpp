@@ -189,9 +189,13 @@ std::vector<std::string> summary_lines(const SemanticMap& map, const std::option
                        format_number(map.places->delta);
     if (scores && scores->places) {
       const auto& a = *scores->places;
-      text += "; ARI against the aisle labels (" + std::to_string(a.aisle_labels) + ") " + rounded(a.ari_aisle, 3) +
-              ", the regions (" + std::to_string(a.region_labels) + ") " + rounded(a.ari_region, 3) + ", over " +
-              std::to_string(a.scored) + " scans placed";
+      // One label or one category: the Rand index is 1 or 0 by convention, not a score.
+      const auto ari = [&](int labels, double value) {
+        return labels < 2 || a.categories < 2 ? std::string("n/a") : rounded(value, 3);
+      };
+      text += "; ARI against the aisle labels (" + std::to_string(a.aisle_labels) + ") " + ari(a.aisle_labels, a.ari_aisle) +
+              ", the regions (" + std::to_string(a.region_labels) + ") " + ari(a.region_labels, a.ari_region) + ", over " +
+              std::to_string(a.scored) + " scans placed (" + std::to_string(a.categories) + " categories)";
       if (a.unplaced > 0) text += " (" + std::to_string(a.unplaced) + " not: no keyframe at their stamp)";
     }
     line("places", text);

@@ -167,7 +167,8 @@ TruthScores score_against_world(const SemanticMap& map, const sim::BuiltWorld& w
   }
   if (map.flow && !world.world.people.flows.empty()) scores.flow = score_flow(*map.flow, world.world.people.flows, T_world_map);
   if (map.places && !map.places->scan_categories.empty()) {
-    scores.places = score_places(*map.places, map.keyframe_poses, world, T_world_map);
+    PlacesAgreement places = score_places(*map.places, map.keyframe_poses, world, T_world_map);
+    if (places.scored > 0) scores.places = places;
   }
   const double resolution_m = map.occupancy ? map.occupancy->resolution_m : 0.05;
   const auto truth = [&](sim::TrueLayer layer) {

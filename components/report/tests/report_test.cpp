@@ -197,11 +197,22 @@ TEST(TruthScores, FlowIsScoredByHowItsStrongestDirectionFollowsThePeopleFlows) {
   map.flow = cliff_heading(M_PI / 2);  // across the flows: none follows them
   scores = score_against_world(map, orkla(), Eigen::Isometry2d::Identity());
   EXPECT_EQ(scores.flow->along, 0u);
+  // The same flow map in a frame turned 90 degrees and moved: headings turn with it.
+  const Eigen::Isometry2d T_world_map = Eigen::Translation2d(4.0, -2.0) * Eigen::Rotation2Dd(M_PI / 2);
+  flow::CliffMap turned = cliff_heading(0.0);
+  for (flow::CliffLocation& l : turned.locations) {
+    l.position_m = T_world_map.inverse() * l.position_m;
+    l.components[0].heading_rad = std::fmod(l.components[0].heading_rad - M_PI / 2 + 4 * M_PI, 2 * M_PI);
+  }
+  map.flow = turned;
+  scores = score_against_world(map, orkla(), T_world_map);
+  EXPECT_EQ(scores.flow->on_flows, points.size());
+  EXPECT_DOUBLE_EQ(scores.flow->share(), 1.0);
 }
 
 TEST(TruthScores, PlacesAreScoredAgainstTheLabelsAtTheirKeyframesPositions) {
   SemanticMap map = perfect_map(orkla());
-  // One keyframe every metre along y = 5 .. 40 at x = 10 (through aisles and the cross aisle);
+  // One keyframe every metre from (10, 5) to (20.5, 40) (through aisles and the cross aisle);
   // each scan categorised exactly by its true aisle label.
   const Eigen::Isometry2d T_world_map = Eigen::Translation2d(2.0, -1.0) * Eigen::Rotation2Dd(0.4);
   map.places = PlaceSummary{};
@@ -232,7 +243,7 @@ TEST(TruthScores, PlacesAreScoredAgainstTheLabelsAtTheirKeyframesPositions) {
 
 TEST(TruthScores, StorageIsScoredAgainstTheRobotsPathsOnePerRobot) {
   SemanticMap map = perfect_map(orkla());
-  // The storage square's centre, and two robots whose keyframes interleave in stamp order: one
+  // The storage strip's centre, and two robots whose keyframes interleave in stamp order: one
   // drives through the storage, the other 15 m away.
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   int n = 0;
@@ -257,7 +268,9 @@ TEST(TruthScores, StorageIsScoredAgainstTheRobotsPathsOnePerRobot) {
   TruthScores scores = drive(0.0);
   ASSERT_TRUE(scores.storage_blocking);
   EXPECT_GT(scores.storage_blocking->near_path_m2, 1.0);
-  scores = drive(8.0);  // 8 m and 23 m off: the chains must not be joined across the storage
+  // 8 m to one side and 7 m to the other: joined in stamp order, the path would zigzag across
+  // the storage at every keyframe; one path per robot passes it by.
+  scores = drive(-8.0);
   EXPECT_DOUBLE_EQ(scores.storage_blocking->near_path_m2, 0.0);
 }
 

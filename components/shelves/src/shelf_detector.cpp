@@ -425,7 +425,8 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
     return static_cast<double>(covered) / steps;
   };
   // The share of a face's length along which free floor was seen: floor points and nothing in the
-  // band over kFreeStripShare of the strip from 0.3 m to the aisle width beyond the face. Behind a
+  // band over kFreeStripShare of the strip beyond the face that starts 0.3 m out and is
+  // free_strip_m long. Behind a
   // single rack against a wall, the wall and the floor the rack hides are not free; an aisle is.
   const BandCells floor_cells(floor_cells_m, out.band_cell_m);
   const double free_strip_m = std::min(out.aisle_width_m, options.max_free_strip_m);

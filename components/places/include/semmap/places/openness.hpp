@@ -3,7 +3,7 @@
 // "Openness"). The scan's returns at about the sensor's height are binned by azimuth around the
 // sensor; each sector's nearest return is its free range, and the descriptor is the share of
 // sectors whose free range falls in each range bin (a sector without a return is open: the last
-// bin). In an aisle most sectors end at the racks 1-2 m away; beside a rack end some reach along
+// bin). In an aisle most sectors end at the racks within a few metres; beside a rack end some reach along
 // the cross aisle; on open floor most reach far. Where the NDT histogram says what the scan sees
 // (which shapes, how far), openness says how enclosed the sensor is: the kind of place, not what
 // lies at the far end of it.

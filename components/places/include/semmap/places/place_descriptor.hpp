@@ -25,9 +25,9 @@ enum class PlaceDescriptorKind {
 std::string descriptor_kind_name(PlaceDescriptorKind kind);
 std::optional<PlaceDescriptorKind> parse_descriptor_kind(const std::string& name);
 
-// A sensitivity that gives 2-4 categories on the shipped simulated warehouses with this
-// descriptor (0.1 for the NDT histogram, 0.2 with openness, whose shares move more between places;
-// docs/methods/places.md): the places component's default when its config gives no delta.
+// The places component's default delta when its config gives none: 0.1 for the NDT histogram
+// (2-7 categories on the shipped simulated warehouses), 0.2 with openness, whose shares move more
+// between places (2-3 categories there; docs/methods/places.md).
 double default_delta(PlaceDescriptorKind kind);
 
 struct PlaceDescriptorOptions {

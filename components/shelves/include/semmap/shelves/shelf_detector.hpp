@@ -41,8 +41,8 @@ struct ShelfOptions {
   double wall_clearance_m = 0.8;  // a face with structure within this beyond it is not accessible ...
   double blocked_face_share = 0.8;  // ... when the structure runs along this share of its length (a wall)
   // A face is open only where free floor was seen along it: floor points and nothing in the band,
-  // over most (kFreeStripShare) of a strip from 0.3 m to an aisle's width (w_a, at most
-  // max_free_strip_m) beyond the face, along at least this share of the face's length.
+  // over most (kFreeStripShare) of a strip beyond the face that starts 0.3 m out and is an
+  // aisle's width (w_a, at most max_free_strip_m) long, along at least this share of the face's length.
   double open_face_free_share = 0.5;
   double max_free_strip_m = 1.5;
   double snap_angle_rad = 0.26;   // 15 deg: racks this close to the dominant direction take it
