@@ -2,7 +2,8 @@
 // robotK/scans and robotK/places.csv) the adjusted Rand index against each label column, at the
 // labels' own category count, for the seed's descriptor (NDT histogram) and for the NDT histogram
 // with openness at each given weight. Prints a markdown row per run, then the median and worst per
-// descriptor. Descriptors are computed once per scan; the weights only rescale them.
+// descriptor. Descriptors are computed once per scan; the weights only rescale them
+// (places::combined_descriptor, as the tool and the component combine them).
 // Usage: places_family_bench [--robot robot1] [--every N] [--cell M] [--weights 0.3,0.5] RUN_DIR...
 //   (bench/family_places.sh simulates the generated worlds; docs/methods/places.md, "Evaluation")
 #include <algorithm>
@@ -18,6 +19,7 @@
 #include "semmap/core/pcd.hpp"
 #include "semmap/places/ndt_histogram.hpp"
 #include "semmap/places/openness.hpp"
+#include "semmap/places/place_descriptor.hpp"
 #include "semmap/places/place_hierarchy.hpp"
 #include "semmap/places/place_labels.hpp"
 #include "semmap/places/rand_index.hpp"
@@ -148,10 +150,7 @@ int main(int argc, char** argv) {
           if (v == 0) {
             descriptors.push_back(d.ndt[i]);
           } else {
-            const double w = weights[v - 1];
-            Eigen::VectorXd x(d.ndt[i].size() + d.openness[i].size());
-            x << (1 - w) * d.ndt[i], w * d.openness[i];
-            descriptors.push_back(x);
+            descriptors.push_back(semmap::places::combined_descriptor(d.ndt[i], d.openness[i], weights[v - 1]));
           }
         }
         const auto tree = semmap::places::categorise_places(descriptors, 1e-9);

@@ -39,9 +39,14 @@ PlaceDescriptor place_descriptor(const PointCloud& scan_sensor, const PlaceDescr
     out.values = out.ndt.bins;
     return out;
   }
-  const Eigen::VectorXd openness = openness_histogram(scan_sensor, options.openness);
-  out.values.resize(options.size());
-  out.values << (1.0 - options.openness_weight) * out.ndt.bins, options.openness_weight * openness;
+  out.values = combined_descriptor(out.ndt.bins, openness_histogram(scan_sensor, options.openness), options.openness_weight);
+  return out;
+}
+
+Eigen::VectorXd combined_descriptor(const Eigen::VectorXd& ndt_bins, const Eigen::VectorXd& openness,
+                                    double openness_weight) {
+  Eigen::VectorXd out(ndt_bins.size() + openness.size());
+  out << (1.0 - openness_weight) * ndt_bins, openness_weight * openness;
   return out;
 }
 

@@ -407,65 +407,55 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
   });
 
   // 4. Rows across, depth, accessible faces, bays and slots.
-  // The share of a face's length with structure 0.25 m to wall_clearance_m beyond it: a wall there
-  // covers nearly all of it; clutter, people caught in the map and ghosts of a slightly misaligned
-  // pass cover patches.
-  const auto blocked_share = [&](const Segment& s, double v_face, double sign, double u_lo, double u_hi) {
+  // Evidence along a face: the share of its length (one step per cell) at which the strip of cells
+  // from_m to to_m beyond it passes `passes` (the strip's points, nearest first).
+  const BandCells floor_cells(floor_cells_m, out.band_cell_m);
+  std::vector<Eigen::Vector2d> strip;
+  const auto face_share = [&](const Segment& s, double v_face, double sign, double u_lo, double u_hi, double from_m,
+                              double to_m, const auto& passes) {
     const double cell = out.band_cell_m;
     const int steps = std::max(1, static_cast<int>((u_hi - u_lo) / cell));
-    int covered = 0;
+    const int samples = static_cast<int>(std::floor((to_m - from_m) / cell + 1e-9)) + 1;
+    int passing = 0;
     for (int k = 0; k < steps; ++k) {
       const double u = u_lo + (k + 0.5) * (u_hi - u_lo) / steps;
-      bool seen = false;
-      for (double beyond = 0.25; beyond <= options.wall_clearance_m + 1e-9 && !seen; beyond += cell) {
-        seen = band_cells.contains(s.origin_m + along(s.yaw_rad) * u + across(s.yaw_rad) * (v_face + sign * beyond));
+      strip.clear();
+      for (int j = 0; j < samples; ++j) {
+        strip.push_back(s.origin_m + along(s.yaw_rad) * u + across(s.yaw_rad) * (v_face + sign * (from_m + j * cell)));
       }
-      covered += seen;
+      passing += passes(strip);
     }
-    return static_cast<double>(covered) / steps;
+    return static_cast<double>(passing) / steps;
   };
-  // The share of a face's length along which free floor was seen: floor points and nothing in the
-  // band over kFreeStripShare of the strip beyond the face that starts 0.3 m out and is
-  // free_strip_m long. Behind a
-  // single rack against a wall, the wall and the floor the rack hides are not free; an aisle is.
-  const BandCells floor_cells(floor_cells_m, out.band_cell_m);
+  // Blocked: structure 0.25 m to wall_clearance_m beyond the face. A wall there covers nearly all
+  // of it; clutter, people caught in the map and ghosts of a slightly misaligned pass cover patches.
+  const auto blocked_share = [&](const Segment& s, double v_face, double sign, double u_lo, double u_hi) {
+    return face_share(s, v_face, sign, u_lo, u_hi, 0.25, options.wall_clearance_m, [&](const auto& points) {
+      return std::any_of(points.begin(), points.end(), [&](const Eigen::Vector2d& p) { return band_cells.contains(p); });
+    });
+  };
+  // Free: floor points and nothing in the band over kFreeStripShare of the strip that starts 0.3 m
+  // out and is free_strip_m long. Behind a single rack against a wall, the wall and the floor the
+  // rack hides are not free; an aisle is.
   const double free_strip_m = std::min(out.aisle_width_m, options.max_free_strip_m);
   constexpr double kFreeStripShare = 0.7;  // people, clutter and unseen patches cover the rest
   const auto free_share = [&](const Segment& s, double v_face, double sign, double u_lo, double u_hi) {
-    const double cell = out.band_cell_m;
-    const int steps = std::max(1, static_cast<int>((u_hi - u_lo) / cell));
-    int free_steps = 0;
-    for (int k = 0; k < steps; ++k) {
-      const double u = u_lo + (k + 0.5) * (u_hi - u_lo) / steps;
-      int cells = 0, free_cells = 0;
-      for (double beyond = 0.3; beyond <= 0.3 + free_strip_m + 1e-9; beyond += cell) {
-        const Eigen::Vector2d p = s.origin_m + along(s.yaw_rad) * u + across(s.yaw_rad) * (v_face + sign * beyond);
-        ++cells;
-        free_cells += floor_cells.contains(p) && !band_cells.contains(p);
-      }
-      free_steps += free_cells >= kFreeStripShare * cells;
-    }
-    return static_cast<double>(free_steps) / steps;
+    return face_share(s, v_face, sign, u_lo, u_hi, 0.3, 0.3 + free_strip_m, [&](const auto& points) {
+      const auto free_cells = std::count_if(points.begin(), points.end(), [&](const Eigen::Vector2d& p) {
+        return floor_cells.contains(p) && !band_cells.contains(p);
+      });
+      return static_cast<double>(free_cells) >= kFreeStripShare * static_cast<double>(points.size());
+    });
   };
-  // The share of a face's length beyond which anything at all was seen (floor or structure) within
-  // kOutsideSearch_m: none is outside the building, a wall row taken into a rack. An aisle the
-  // robot never drove shows the next rack or the floor somewhere along it.
+  // Seen: anything at all (floor or structure) within kOutsideSearch_m beyond the face. Nothing is
+  // outside the building, a wall row taken into a rack; an aisle the robot never drove shows the
+  // next rack or the floor somewhere along it.
   constexpr double kOutsideSearch_m = 6.0;
   const auto seen_share = [&](const Segment& s, double v_face, double sign, double u_lo, double u_hi) {
-    const double cell = out.band_cell_m;
-    const int steps = std::max(1, static_cast<int>((u_hi - u_lo) / cell));
-    int seen_steps = 0;
-    for (int k = 0; k < steps; ++k) {
-      const double u = u_lo + (k + 0.5) * (u_hi - u_lo) / steps;
-      for (double beyond = 0.3; beyond <= kOutsideSearch_m; beyond += cell) {
-        const Eigen::Vector2d p = s.origin_m + along(s.yaw_rad) * u + across(s.yaw_rad) * (v_face + sign * beyond);
-        if (floor_cells.contains(p) || band_cells.contains(p)) {
-          ++seen_steps;
-          break;
-        }
-      }
-    }
-    return static_cast<double>(seen_steps) / steps;
+    return face_share(s, v_face, sign, u_lo, u_hi, 0.3, kOutsideSearch_m, [&](const auto& points) {
+      return std::any_of(points.begin(), points.end(),
+                         [&](const Eigen::Vector2d& p) { return floor_cells.contains(p) || band_cells.contains(p); });
+    });
   };
   constexpr double kOutsideSeenShare = 0.2;
   const double max_depth = max_rack_depth(options);

@@ -45,6 +45,10 @@ struct PlaceDescriptor {
   NdtHistogram ndt;        // the histogram part, with its cell counts and dominant direction
 };
 
+// [(1 - w) * ndt_bins, w * openness]: the combined descriptor from its two parts.
+Eigen::VectorXd combined_descriptor(const Eigen::VectorXd& ndt_bins, const Eigen::VectorXd& openness,
+                                    double openness_weight);
+
 // Throws std::invalid_argument when options.Validate() fails.
 PlaceDescriptor place_descriptor(const PointCloud& scan_sensor, const PlaceDescriptorOptions& options = {});
 
