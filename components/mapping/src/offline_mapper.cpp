@@ -53,6 +53,11 @@ MappingOptions planar_laser_defaults() {
   // turn once or twice per log and the map never recovered. Three branches, chosen before the
   // logs were run with it; intel and freiburg-079 unchanged (0.081 -> 0.079, 0.076 -> 0.079 m).
   o.hypotheses.max_hypotheses = 3;
+  // Where the constant-velocity guess turns more than 20 deg, a branch may also start from a search
+  // around the last pose: a fast turn followed by a stop (or a log that dropped every second scan)
+  // leaves the guess a whole turn off. Chosen on the robustness suite's every-second-scan runs of
+  // all six logs (docs/methods/mapping.md#several-hypotheses).
+  o.odometry.still_seed_turn_rad = 20.0 * M_PI / 180.0;
   o.graph.planar = true;
   o.graph.loop_closure.registration.planar = true;
   o.graph.loop_closure.registration.min_points_per_cell = 3;

@@ -1,5 +1,6 @@
 #include "semmap/odometry/lidar_odometry.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -52,6 +53,7 @@ std::optional<OptionError> LidarOdometryOptions::Validate() const {
   if (auto e = require_positive("edge_sigma_min_translation_m", edge_sigma_min_translation_m)) return e;
   if (auto e = require_positive("edge_sigma_min_rotation_rad", edge_sigma_min_rotation_rad)) return e;
   if (auto e = require_in_range("d2d_max_score_loss", d2d_max_score_loss, 0.0, 1.0)) return e;
+  if (auto e = require_in_range("still_seed_turn_rad", still_seed_turn_rad, 0.0, M_PI)) return e;
   if (auto e = correlative.Validate()) {
     e->field = "correlative." + e->field;
     return e;
@@ -109,7 +111,19 @@ std::vector<CorrelativeResult> LidarOdometry::candidates(const PointCloud& scan_
   if (!T_odom_last_ || !searches_correlatively(std::nullopt)) return {};
   const PointCloud scan = filtered(scan_sensor);
   if (scan.empty()) return {};
-  return correlative_candidates_2d(scan, *map_raster_, prediction(std::nullopt), candidates);
+  const Eigen::Isometry3d predicted = prediction(std::nullopt);
+  std::vector<CorrelativeResult> answers = correlative_candidates_2d(scan, *map_raster_, predicted, candidates);
+  if (options_.still_seed_turn_rad > 0 && rotation_angle_rad(T_odom_last_->inverse() * predicted) > options_.still_seed_turn_rad) {
+    CorrelativeCandidateOptions one = candidates;
+    one.count = 1;
+    const std::vector<CorrelativeResult> still = correlative_candidates_2d(scan, *map_raster_, *T_odom_last_, one);
+    const auto apart = [&](const CorrelativeResult& a) {
+      const Eigen::Isometry3d d = a.T_map_scan.inverse() * still.front().T_map_scan;
+      return d.translation().norm() >= candidates.min_separation_m || rotation_angle_rad(d) >= candidates.min_separation_rad;
+    };
+    if (!still.empty() && std::all_of(answers.begin(), answers.end(), apart)) answers.push_back(still.front());
+  }
+  return answers;
 }
 
 OdometryStep LidarOdometry::process(const PointCloud& scan_sensor,

@@ -156,6 +156,36 @@ TEST(MultiHypothesisOdometry, BranchesThatFitWorseAreDroppedAndEveryScanIsDecide
   EXPECT_EQ(next_id, odometry.keyframe_count());
 }
 
+// A robot turns on the spot faster and faster (0.15 rad more each scan), then stops: the
+// constant-velocity guess is a whole turn (0.75 rad) off. With a yaw window of 0.3 rad only the
+// search around the last pose (the still seed) can find the stop, and its answer branches and wins.
+TEST(MultiHypothesisOdometry, StillSeedFindsTheStopAfterAFastTurn) {
+  std::vector<Eigen::Isometry3d> truth = {planar_T(-6, -3, 0.0)};
+  double yaw = 0.0;
+  for (double turn : {0.15, 0.3, 0.45, 0.6, 0.75, 0.0, 0.0}) truth.push_back(planar_T(-6, -3, yaw += turn));
+  LidarOdometryOptions odometry = planar_laser();
+  odometry.correlative.window_yaw_rad = 0.3;
+  MultiHypothesisOptions options;
+  options.max_hypotheses = 3;
+  const auto run = [&](double still_seed_turn_rad) {
+    odometry.still_seed_turn_rad = still_seed_turn_rad;
+    MultiHypothesisOdometry mht(odometry, options);
+    std::vector<DecidedStep> decided;
+    for (const Eigen::Isometry3d& T : truth) {
+      for (DecidedStep& d : mht.process(laser_scan(T))) decided.push_back(std::move(d));
+    }
+    for (DecidedStep& d : mht.finish()) decided.push_back(std::move(d));
+    EXPECT_EQ(decided.size(), truth.size());
+    return decided;
+  };
+  const auto yaw_error_at_stop = [&](const std::vector<DecidedStep>& decided) {
+    const Eigen::Isometry3d T_true = truth.front().inverse() * truth[6];
+    return std::abs(yaw_of(T_true.inverse() * decided.at(6).step.T_odom_sensor));
+  };
+  EXPECT_GT(yaw_error_at_stop(run(0.0)), 0.3);  // off: the search cannot reach the stop
+  EXPECT_LT(yaw_error_at_stop(run(20.0 * kPi / 180.0)), 0.02);
+}
+
 TEST(MultiHypothesisOptions, ValidateNamesTheField) {
   EXPECT_FALSE(MultiHypothesisOptions{}.Validate());
   MultiHypothesisOptions o;

@@ -67,6 +67,11 @@ struct LidarOdometryOptions {
   // correlative_2d: D2D's answer is dropped for the search's when the raster scores it lower by
   // more than this (mean value per point).
   double d2d_max_score_loss = 0.05;
+  // candidates() only (several hypotheses): where the constant-velocity guess turns more than this
+  // from the last pose, the search also runs around the last pose, and its answer may start a branch
+  // (never the greedy choice): a robot that turned fast and then stopped, or a log that kept only
+  // every second scan, leaves the guess off by a whole turn (rad; 0: off).
+  double still_seed_turn_rad = 0.0;
 
   std::optional<OptionError> Validate() const;
   // What scans are registered with: registration, with the 3D levels and coarse tolerance above
@@ -109,7 +114,8 @@ class LidarOdometry {
   // the next scan around this odometry's prediction (empty where process() would not search: no
   // correlative_2d, not planar, first scan, no point), and process() from one of them instead of
   // the search's best. A copy of the object is a branch: the local map is shared until one of the
-  // copies adds a keyframe.
+  // copies adds a keyframe. With still_seed_turn_rad, candidates() also holds the best answer
+  // around the last pose, after the others.
   std::vector<CorrelativeResult> candidates(const PointCloud& scan_sensor, const CorrelativeCandidateOptions& candidates) const;
   OdometryStep process_from(const PointCloud& scan_sensor, const CorrelativeResult& match);
 

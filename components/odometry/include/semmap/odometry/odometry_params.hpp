@@ -24,6 +24,7 @@ inline void read_odometry_options(const config::Node& params, LidarOdometryOptio
   o.prior_sigma_rotation_rad = params.optional("prior_sigma_rotation_deg", o.prior_sigma_rotation_rad * 180.0 / M_PI) * M_PI / 180.0;
   o.correlative_2d = params.optional("correlative_2d", o.correlative_2d);
   o.d2d_max_score_loss = params.optional("d2d_max_score_loss", o.d2d_max_score_loss);
+  o.still_seed_turn_rad = params.optional("still_seed_turn_deg", o.still_seed_turn_rad * 180.0 / M_PI) * M_PI / 180.0;
   o.correlative.window_xy_m = params.optional("correlative_window_m", o.correlative.window_xy_m);
   o.correlative.sigma_m = params.optional("correlative_sigma_m", o.correlative.sigma_m);
   o.correlative.window_yaw_rad = params.optional("correlative_window_deg", o.correlative.window_yaw_rad * 180.0 / M_PI) * M_PI / 180.0;
@@ -34,6 +35,7 @@ inline void read_odometry_options(const config::Node& params, LidarOdometryOptio
   auto error = o.Validate();
   if (error && error->field == "keyframe_rotation_rad") error->field = "keyframe_rotation_deg";
   if (error && error->field == "prior_sigma_rotation_rad") error->field = "prior_sigma_rotation_deg";
+  if (error && error->field == "still_seed_turn_rad") error->field = "still_seed_turn_deg";
   if (error && error->field == "correlative.window_xy_m") error->field = "correlative_window_m";
   if (error && error->field == "correlative.window_yaw_rad") error->field = "correlative_window_deg";
   if (error && error->field == "correlative.sigma_m") error->field = "correlative_sigma_m";
