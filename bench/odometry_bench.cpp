@@ -17,7 +17,7 @@
 // ATE rmse after a rigid (Umeyama) alignment to the truth, RPE over 1 m and 10 m of path.
 //
 // Options: --duration S (seconds of each route; default 120; 0 = whole route), --worlds a,b (names
-// under config/worlds, e.g. eval/eval_cross_aisles), --no-peer, --no-cv, --out DIR (each run's
+// under config/worlds, e.g. eval/eval_cross_aisles, or world files ending in .yaml), --no-peer, --no-cv, --out DIR (each run's
 // trajectory and the truth as TUM files), and for exploring semmap's options --set key=value
 // (repeatable; keys in apply_setting below).
 
@@ -71,9 +71,21 @@ struct SimulatedRun {
   double mean_points = 0.0;
 };
 
+// A name under config/worlds (without .yaml), or the path of a world file (ending in .yaml), e.g. one
+// written by `semmap generate-world`.
+std::string world_file(const std::string& world) {
+  if (world.size() > 5 && world.compare(world.size() - 5, 5, ".yaml") == 0) return world;
+  return std::string(SEMMAP_SOURCE_DIR) + "/config/worlds/" + world + ".yaml";
+}
+
+// The table's name of a world: a world file's stem, or the name under config/worlds.
+std::string world_label(const std::string& world) {
+  if (world_file(world) != world) return world;
+  return std::filesystem::path(world).stem().string();
+}
+
 SimulatedRun simulate(const std::string& world_name, double duration_s) {
-  const sim::BuiltWorld world =
-      sim::build_world(sim::read_world(std::string(SEMMAP_SOURCE_DIR) + "/config/worlds/" + world_name + ".yaml"));
+  const sim::BuiltWorld world = sim::build_world(sim::read_world(world_file(world_name)));
   sim::SimulationOptions options;
   options.duration_s = duration_s;
   options.people = true;
@@ -334,9 +346,9 @@ int main(int argc, char** argv) {
   const auto t_all = Clock::now();
   for (const std::string& world : worlds) {
     const SimulatedRun run = simulate(world, duration_s);
-    const std::string label = world + " (" + std::to_string(run.scans.size()) + " scans, " +
+    const std::string label = world_label(world) + " (" + std::to_string(run.scans.size()) + " scans, " +
                               std::to_string(static_cast<int>(std::lround(run.path_m))) + " m)";
-    std::string file_stem = world;
+    std::string file_stem = world_label(world);
     std::replace(file_stem.begin(), file_stem.end(), '/', '_');
     const auto keep = [&](const std::string& method, const std::string& file, const OdometryRun& r) {
       rows.push_back(score(label, method, r, run));
