@@ -214,12 +214,12 @@ bool apply_setting(odometry::LidarOdometryOptions& o, const std::string& kv) {
   else if (key == "min_points_per_cell") o.registration.min_points_per_cell = static_cast<int>(v);
   else if (key == "neighbours") o.registration.neighbours = static_cast<int>(v);
   else if (key == "max_iterations") o.registration.max_iterations = static_cast<int>(v);
-  else if (key == "coarse_tolerance_factor") o.registration.coarse_tolerance_factor = v;
+  else if (key == "coarse_tolerance_factor") o.coarse_tolerance_factor_3d = v;  // the bench's lidar is 3D
   else if (key == "outlier_ratio") o.registration.outlier_ratio = v;
-  else if (key == "resolutions_m") {  // comma-separated, coarse to fine
-    o.registration.resolutions_m.clear();
+  else if (key == "resolutions_m") {  // comma-separated, coarse to fine; the 3D levels (resolutions_3d_m)
+    o.resolutions_3d_m.clear();
     std::stringstream ss(value);
-    for (std::string item; std::getline(ss, item, ',');) o.registration.resolutions_m.push_back(std::atof(item.c_str()));
+    for (std::string item; std::getline(ss, item, ',');) o.resolutions_3d_m.push_back(std::atof(item.c_str()));
   } else {
     return false;
   }
