@@ -10,9 +10,14 @@ namespace semmap::shelves {
 namespace {
 
 void add_box_surface(PointCloud& cloud, Eigen::Vector3d lo, Eigen::Vector3d hi, double step) {
-  for (double x = lo.x(); x <= hi.x() + 1e-9; x += step) {
-    for (double y = lo.y(); y <= hi.y() + 1e-9; y += step) {
-      for (double z = lo.z(); z <= hi.z() + 1e-9; z += step) {
+  // Steps counted, not summed: a sum drifts and doubles a column of points now and then.
+  const auto count = [&](double a, double b) { return static_cast<int>(std::floor((b - a) / step + 1e-6)); };
+  for (int i = 0, ni = count(lo.x(), hi.x()); i <= ni; ++i) {
+    const double x = lo.x() + i * step;
+    for (int j = 0, nj = count(lo.y(), hi.y()); j <= nj; ++j) {
+      const double y = lo.y() + j * step;
+      for (int k = 0, nk = count(lo.z(), hi.z()); k <= nk; ++k) {
+        const double z = lo.z() + k * step;
         const bool surface = std::abs(x - lo.x()) < step / 2 || std::abs(x - hi.x()) < step / 2 || std::abs(y - lo.y()) < step / 2 ||
                              std::abs(y - hi.y()) < step / 2 || std::abs(z - lo.z()) < step / 2 || std::abs(z - hi.z()) < step / 2;
         if (surface) cloud.points.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
@@ -33,6 +38,26 @@ void add_double_rack(PointCloud& cloud, double x0, double y0, int bays, double s
   }
   for (int k = 0; k < bays; ++k) {
     for (double v : {-1.3, 1.3}) {
+      for (double z : {1.5, 3.0}) {
+        add_box_surface(cloud, {x0 + k * spacing_m + w / 2, y0 + v - 0.05, z - 0.1}, {x0 + (k + 1) * spacing_m - w / 2, y0 + v + 0.05, z},
+                        0.1);
+      }
+    }
+  }
+}
+
+// A single rack along x from x0: `bays` bays of `spacing_m`, its two pole rows at y0 and
+// y0 + 1.1 (the depth of one pallet), 5 m tall poles, beams at 1.5 and 3.0 m on both faces.
+void add_single_rack(PointCloud& cloud, double x0, double y0, int bays, double spacing_m) {
+  const double w = 0.1;
+  for (int k = 0; k <= bays; ++k) {
+    for (double v : {0.0, 1.1}) {
+      const double x = x0 + k * spacing_m, y = y0 + v;
+      add_box_surface(cloud, {x - w / 2, y - w / 2, 0.0}, {x + w / 2, y + w / 2, 5.0}, 0.05);
+    }
+  }
+  for (int k = 0; k < bays; ++k) {
+    for (double v : {0.0, 1.1}) {
       for (double z : {1.5, 3.0}) {
         add_box_surface(cloud, {x0 + k * spacing_m + w / 2, y0 + v - 0.05, z - 0.1}, {x0 + (k + 1) * spacing_m - w / 2, y0 + v + 0.05, z},
                         0.1);
@@ -71,6 +96,33 @@ TEST(ShelfDetectorSynthetic, PlacesTheSlotsOfTwoDoubleRacksBayByBay) {
     if (std::abs(s.center_m.x() - 0.05 - 2.9 / 6) < 0.05 && std::abs(s.center_m.y() - (-1.35 + 0.6)) < 0.05) found = true;
   }
   EXPECT_TRUE(found);
+}
+
+// A single rack 0.45 m in front of a wall, as a lidar in the aisle maps it: the floor of the aisle,
+// the rack, and the wall's face above the rack; not the floor the rack hides. Its slots open
+// onto the aisle only (the strip behind it meets the wall and shows no floor): one row of them,
+// not the two a double rack would have.
+TEST(ShelfDetectorSynthetic, ASingleRackAgainstAWallOpensOntoTheAisleOnly) {
+  PointCloud cloud;
+  cloud.frame_id = "map";
+  for (double x = -2; x <= 16; x += 0.1) {
+    for (double y = -4; y < 1.9; y += 0.1) cloud.points.emplace_back(static_cast<float>(x), static_cast<float>(y), 0.0f);
+  }
+  add_single_rack(cloud, 0.0, 2.0, 4, 2.7);  // rows at y = 2.0 (aisle side) and 3.1
+  for (double x = -2; x <= 16; x += 0.05) {  // the wall's face, 0.45 m behind the back row
+    for (double z = 0; z <= 5; z += 0.05) cloud.points.emplace_back(static_cast<float>(x), 3.6f, static_cast<float>(z));
+  }
+  ShelfOptions options;
+  options.poles.shape.line_threshold = 0.75;
+  const ShelfDetection d = detect_shelves(cloud, options);
+  ASSERT_EQ(d.racks.size(), 1u);
+  EXPECT_FALSE(d.racks[0].double_sided);
+  EXPECT_NEAR(d.racks[0].pole_spacing_m, 2.7, 0.01);
+  EXPECT_EQ(d.racks[0].bays, 4);
+  EXPECT_EQ(d.slots.size(), 4u * 3u);  // 4 bays x 3 pallets of pallet_along_m, one side
+  for (const auto& slot : d.slots) {
+    EXPECT_NEAR(slot.center_m.y(), 2.0 - 0.05 + 0.6, 0.05) << "slot " << slot.id << " not half a pallet in from the aisle face";
+  }
 }
 
 TEST(ShelfDetectorSynthetic, AFloorWithoutPolesGivesNoSlotsAndSaysWhy) {
