@@ -125,6 +125,28 @@ TEST(ShelfDetectorSynthetic, ASingleRackAgainstAWallOpensOntoTheAisleOnly) {
   }
 }
 
+// A double rack along the building's outer edge: beyond its right face nothing was ever seen (no
+// floor, no structure within 6 m), so that face is closed and only the left one gets slots.
+TEST(ShelfDetectorSynthetic, ADoubleRackFaceWithNothingSeenBeyondItIsClosed) {
+  PointCloud cloud;
+  cloud.frame_id = "map";
+  for (double x = -2; x <= 18; x += 0.1) {
+    for (double y = 1.5; y <= 8; y += 0.1) cloud.points.emplace_back(static_cast<float>(x), static_cast<float>(y), 0.0f);
+  }
+  add_double_rack(cloud, 0.0, 0.0, 5, 3.0);
+  ShelfOptions options;
+  options.poles.shape.line_threshold = 0.75;
+  const ShelfDetection d = detect_shelves(cloud, options);
+  ASSERT_EQ(d.racks.size(), 1u);
+  EXPECT_TRUE(d.racks[0].double_sided);
+  ASSERT_EQ(d.racks[0].accessible_sides.size(), 1u);
+  EXPECT_EQ(d.racks[0].accessible_sides[0], "left");
+  EXPECT_EQ(d.slots.size(), 5u * 3u);
+  // Half a pallet in from the left face (y = 1.35); the row is measured from its poles' points,
+  // which put it up to 0.05 m outwards.
+  for (const auto& slot : d.slots) EXPECT_NEAR(slot.center_m.y(), 1.35 - 0.6, 0.08) << slot.id;
+}
+
 TEST(ShelfDetectorSynthetic, AFloorWithoutPolesGivesNoSlotsAndSaysWhy) {
   const ShelfDetection d = detect_shelves(warehouse_floor(10, 10), ShelfOptions{});
   EXPECT_TRUE(d.slots.empty());
