@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <span>
 #include <stdexcept>
 
 #include "semmap/core/cloud_filters.hpp"
@@ -58,6 +59,11 @@ std::optional<OptionError> LidarOdometryOptions::Validate() const {
     e->field = "correlative." + e->field;
     return e;
   }
+  if (auto e = require_non_negative("coarse_level_without_wheel_m", coarse_level_without_wheel_m)) return e;
+  if (!registration.planar && coarse_level_without_wheel_m > 0 && !resolutions_3d_m.empty() &&
+      !(coarse_level_without_wheel_m > resolutions_3d_m.front())) {
+    return OptionError{"coarse_level_without_wheel_m", "must be 0 or coarser than the first of resolutions_3d_m"};
+  }
   if (!registration.planar) {
     if (auto e = scan_registration().Validate()) {
       if (e->field == "resolutions_m") e->field = "resolutions_3d_m";
@@ -81,6 +87,8 @@ RegistrationOptions LidarOdometryOptions::scan_registration() const {
 LidarOdometry::LidarOdometry(const LidarOdometryOptions& options) : options_(options) {
   if (auto e = options_.Validate()) throw std::invalid_argument("odometry: " + e->field + ": " + e->rule);
   options_.registration = options_.scan_registration();
+  has_coarse_level_ = !options_.registration.planar && options_.coarse_level_without_wheel_m > 0;
+  if (has_coarse_level_) grid_options_.push_back(grid_options_for(options_.registration, options_.coarse_level_without_wheel_m));
   for (double r : options_.registration.resolutions_m) grid_options_.push_back(grid_options_for(options_.registration, r));
 }
 
@@ -146,6 +154,7 @@ OdometryStep LidarOdometry::process_impl(const PointCloud& scan_sensor,
   const Eigen::Isometry3d predicted = prediction(wheel_T_odom_sensor);
   step.T_odom_sensor_predicted = predicted;
   step.T_odom_sensor_matched = predicted;
+  const bool wheel_last_before = wheel_last_.has_value();
   if (wheel_T_odom_sensor) wheel_last_ = *wheel_T_odom_sensor;
 
   if (!T_odom_last_) {  // the first scan defines the odometry frame
@@ -167,9 +176,13 @@ OdometryStep LidarOdometry::process_impl(const PointCloud& scan_sensor,
   if (scan.empty()) {
     result.message = "no points in range";
   } else {
+    // The coarse level only where the prediction is constant velocity (see prediction()).
+    const bool wheel_predicted = wheel_T_odom_sensor && wheel_last_before;
+    const std::size_t first_level = has_coarse_level_ && wheel_predicted ? 1 : 0;
     std::vector<NdtGrid> scan_grids;
-    scan_grids.reserve(grid_options_.size());
-    for (const auto& go : grid_options_) scan_grids.emplace_back(scan, go);
+    scan_grids.reserve(grid_options_.size() - first_level);
+    for (std::size_t k = first_level; k < grid_options_.size(); ++k) scan_grids.emplace_back(scan, grid_options_[k]);
+    const std::span<const NdtGrid> map_grids = std::span<const NdtGrid>(*map_grids_).subspan(first_level);
     const auto prior_at = [&](const Eigen::Isometry3d& T) -> std::optional<RegistrationPrior> {
       if (!options_.use_prior) return std::nullopt;
       RegistrationPrior p;
@@ -189,7 +202,7 @@ OdometryStep LidarOdometry::process_impl(const PointCloud& scan_sensor,
         step.match_score = match.score;
       }
     }
-    result = register_d2d(scan_grids, *map_grids_, initial, options_.registration, prior_at(initial));
+    result = register_d2d(scan_grids, map_grids, initial, options_.registration, prior_at(initial));
     // D2D refines the search's answer within a cell; one that walks off to a pose the raster scores
     // clearly worse has left the right basin (seen on csail: 1 deg from the search, 12-17 deg after
     // D2D), so the search's answer is kept.

@@ -25,6 +25,34 @@ TEST(LidarOdometryOptions, ValidateNamesTheField) {
   o.registration.resolutions_m.clear();
   EXPECT_EQ(o.Validate()->field, "registration.resolutions_m");
   EXPECT_THROW(LidarOdometry{o}, std::invalid_argument);
+  o = {};
+  o.coarse_level_without_wheel_m = 1.0;  // finer than the first 3D level (2 m)
+  EXPECT_EQ(o.Validate()->field, "coarse_level_without_wheel_m");
+}
+
+// The coarse level is for scans predicted by constant velocity: with wheel odometry every scan
+// registers exactly as without the level; without, the level runs (more iterations).
+TEST(LidarOdometry, TheCoarseLevelRunsOnlyWithoutWheelOdometry) {
+  const sim::BuiltWorld world = coop_world();
+  sim::SimulationOptions sim_options;
+  sim_options.duration_s = 3.0;
+  sim_options.lidar.azimuth_step_deg = 0.8;
+  sim::Simulation simulation(world, sim_options);
+  LidarOdometryOptions without_level;
+  without_level.coarse_level_without_wheel_m = 0.0;
+  LidarOdometry wheel_with(LidarOdometryOptions{}), wheel_without(without_level);
+  LidarOdometry cv_with(LidarOdometryOptions{}), cv_without(without_level);
+  int cv_iterations_with = 0, cv_iterations_without = 0;
+  for (std::size_t i = 0; i < simulation.step_count(); ++i) {
+    const sim::RobotFrame frame = simulation.step(i).front();
+    const OdometryStep a = wheel_with.process(frame.scan, frame.T_odom_sensor);
+    const OdometryStep b = wheel_without.process(frame.scan, frame.T_odom_sensor);
+    EXPECT_TRUE(a.T_odom_sensor.isApprox(b.T_odom_sensor, 1e-12)) << "scan " << i;
+    EXPECT_EQ(a.iterations, b.iterations) << "scan " << i;
+    cv_iterations_with += cv_with.process(frame.scan).iterations;
+    cv_iterations_without += cv_without.process(frame.scan).iterations;
+  }
+  EXPECT_GT(cv_iterations_with, cv_iterations_without);
 }
 
 // 12 s of the simulated Coop-like warehouse (VLP-16-like lidar, 10 Hz, 1 m/s, people walking):

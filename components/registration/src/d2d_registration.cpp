@@ -220,7 +220,7 @@ Matrix6d to_right_perturbation(const Matrix6d& cov_left, const Eigen::Isometry3d
 
 }  // namespace
 
-RegistrationResult register_d2d(const std::vector<NdtGrid>& source_grids, const std::vector<NdtGrid>& target_grids,
+RegistrationResult register_d2d(std::span<const NdtGrid> source_grids, std::span<const NdtGrid> target_grids,
                                 const Eigen::Isometry3d& initial_T_target_source, const RegistrationOptions& options,
                                 const std::optional<RegistrationPrior>& prior) {
   RegistrationResult result;

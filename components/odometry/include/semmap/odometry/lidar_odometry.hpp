@@ -43,6 +43,12 @@ struct LidarOdometryOptions {
   // what the 2 m level had found (coop_like: 22 Newton iterations a scan, now 9).
   std::vector<double> resolutions_3d_m = {2.0, 0.5};
   double coarse_tolerance_factor_3d = 10.0;
+  // 3D lidars: a scan predicted by constant velocity (no wheel odometry at this scan) registers on
+  // a level of this size first (m; 0: none). At the start of an in-place turn the guess is a few
+  // degrees off, outside the 2 m level's basin from a local map (coop_like without wheel
+  // odometry: 0.61 m ATE, 0.036 m with it); the wheel increment is close enough not to need it.
+  // Chosen on coop_like (docs/performance.md, "Odometry beside KISS-ICP").
+  double coarse_level_without_wheel_m = 4.0;
   double min_range_m = 0.5;              // m, closer returns are the robot itself
   double max_range_m = 60.0;             // m
   double voxel_m = 0.2;                  // m, leaf of the scan's voxel filter (0: off)
@@ -132,7 +138,8 @@ class LidarOdometry {
   void rebuild_local_map();
 
   LidarOdometryOptions options_;
-  std::vector<NdtGridOptions> grid_options_;
+  std::vector<NdtGridOptions> grid_options_;  // the map's levels: coarse_level_without_wheel_m first, when set
+  bool has_coarse_level_ = false;
   std::deque<PointCloud> local_keyframes_odom_;  // the local map's keyframes, odometry frame
   // Shared between copies (branches) and replaced, never changed, when the local map is rebuilt.
   std::shared_ptr<const std::vector<NdtGrid>> map_grids_;  // one per resolution

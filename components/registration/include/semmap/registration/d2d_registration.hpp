@@ -7,6 +7,7 @@
 // backtracking (Armijo) line search, coarse to fine over the resolutions.
 
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -71,8 +72,8 @@ RegistrationResult register_d2d(const PointCloud& source, const PointCloud& targ
 // Prebuilt grids: one source and one target grid per resolution, in the order they are run
 // (options.resolutions_m is not used here; each pair must share a resolution). Lets odometry reuse
 // the target map grid.
-RegistrationResult register_d2d(const std::vector<NdtGrid>& source_grids,
-                                const std::vector<NdtGrid>& target_grids,
+RegistrationResult register_d2d(std::span<const NdtGrid> source_grids,
+                                std::span<const NdtGrid> target_grids,
                                 const Eigen::Isometry3d& initial_T_target_source,
                                 const RegistrationOptions& options,
                                 const std::optional<RegistrationPrior>& prior = std::nullopt);
