@@ -60,10 +60,6 @@ std::optional<OptionError> LidarOdometryOptions::Validate() const {
     return e;
   }
   if (auto e = require_non_negative("coarse_level_without_wheel_m", coarse_level_without_wheel_m)) return e;
-  if (!registration.planar && coarse_level_without_wheel_m > 0 && !resolutions_3d_m.empty() &&
-      !(coarse_level_without_wheel_m > resolutions_3d_m.front())) {
-    return OptionError{"coarse_level_without_wheel_m", "must be 0 or coarser than the first of resolutions_3d_m"};
-  }
   if (!registration.planar) {
     if (auto e = scan_registration().Validate()) {
       if (e->field == "resolutions_m") e->field = "resolutions_3d_m";
@@ -87,7 +83,9 @@ RegistrationOptions LidarOdometryOptions::scan_registration() const {
 LidarOdometry::LidarOdometry(const LidarOdometryOptions& options) : options_(options) {
   if (auto e = options_.Validate()) throw std::invalid_argument("odometry: " + e->field + ": " + e->rule);
   options_.registration = options_.scan_registration();
-  has_coarse_level_ = !options_.registration.planar && options_.coarse_level_without_wheel_m > 0;
+  // Only a level coarser than the first: with resolutions that start at it or coarser, it adds nothing.
+  has_coarse_level_ = !options_.registration.planar && options_.coarse_level_without_wheel_m > 0 &&
+                      options_.coarse_level_without_wheel_m > options_.registration.resolutions_m.front();
   if (has_coarse_level_) grid_options_.push_back(grid_options_for(options_.registration, options_.coarse_level_without_wheel_m));
   for (double r : options_.registration.resolutions_m) grid_options_.push_back(grid_options_for(options_.registration, r));
 }
@@ -155,7 +153,8 @@ OdometryStep LidarOdometry::process_impl(const PointCloud& scan_sensor,
   step.T_odom_sensor_predicted = predicted;
   step.T_odom_sensor_matched = predicted;
   const bool wheel_last_before = wheel_last_.has_value();
-  if (wheel_T_odom_sensor) wheel_last_ = *wheel_T_odom_sensor;
+  // A scan without a wheel pose ends the chain: the next increment must start at a scan that had one.
+  wheel_last_ = wheel_T_odom_sensor;
 
   if (!T_odom_last_) {  // the first scan defines the odometry frame
     step.T_odom_sensor = Eigen::Isometry3d::Identity();

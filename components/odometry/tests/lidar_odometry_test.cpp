@@ -26,7 +26,8 @@ TEST(LidarOdometryOptions, ValidateNamesTheField) {
   EXPECT_EQ(o.Validate()->field, "registration.resolutions_m");
   EXPECT_THROW(LidarOdometry{o}, std::invalid_argument);
   o = {};
-  o.coarse_level_without_wheel_m = 1.0;  // finer than the first 3D level (2 m)
+  o.coarse_level_without_wheel_m = -1.0;
+  ASSERT_TRUE(o.Validate());
   EXPECT_EQ(o.Validate()->field, "coarse_level_without_wheel_m");
 }
 

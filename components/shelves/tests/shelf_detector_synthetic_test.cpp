@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "semmap/shelves/shelf_detector.hpp"
 
@@ -119,6 +121,10 @@ TEST(ShelfDetectorSynthetic, ASingleRackAgainstAWallOpensOntoTheAisleOnly) {
   EXPECT_FALSE(d.racks[0].double_sided);
   EXPECT_NEAR(d.racks[0].pole_spacing_m, 2.7, 0.01);
   EXPECT_EQ(d.racks[0].bays, 4);
+  // Along x (yaw 0), so the right face is the one at lower y: the aisle's. Both faces would put
+  // the slots at nearly the same y (the rack is one pallet deep), so the side is what tells.
+  EXPECT_NEAR(d.racks[0].yaw_rad, 0.0, 0.01);
+  EXPECT_EQ(d.racks[0].accessible_sides, std::vector<std::string>{"right"});
   EXPECT_EQ(d.slots.size(), 4u * 3u);  // 4 bays x 3 pallets of pallet_along_m, one side
   for (const auto& slot : d.slots) {
     EXPECT_NEAR(slot.center_m.y(), 2.0 - 0.05 + 0.6, 0.05) << "slot " << slot.id << " not half a pallet in from the aisle face";

@@ -44,9 +44,10 @@ struct LidarOdometryOptions {
   std::vector<double> resolutions_3d_m = {2.0, 0.5};
   double coarse_tolerance_factor_3d = 10.0;
   // 3D lidars: a scan predicted by constant velocity (no wheel odometry at this scan) registers on
-  // a level of this size first (m; 0: none). At the start of an in-place turn the guess is a few
-  // degrees off, outside the 2 m level's basin from a local map (coop_like without wheel
-  // odometry: 0.61 m ATE, 0.036 m with it); the wheel increment is close enough not to need it.
+  // a level of this size first (m; 0: none; ignored unless coarser than resolutions_3d_m's first).
+  // At the start of an in-place turn the guess is a few degrees off, outside the 2 m level's basin
+  // from a local map (coop_like without wheel odometry: 0.61 m ATE, 0.036 m with the level); the
+  // wheel increment is close enough not to need it. The local map keeps this level's grid too.
   // Chosen on coop_like (docs/performance.md, "Odometry beside KISS-ICP").
   double coarse_level_without_wheel_m = 4.0;
   double min_range_m = 0.5;              // m, closer returns are the robot itself
@@ -76,7 +77,8 @@ struct LidarOdometryOptions {
   // candidates() only (several hypotheses): where the constant-velocity guess turns more than this
   // from the last pose, the search also runs around the last pose, and its answer may start a branch
   // (never the greedy choice): a robot that turned fast and then stopped, or a log that kept only
-  // every second scan, leaves the guess off by a whole turn (rad; 0: off).
+  // every second scan, leaves the guess off by a whole turn (rad; 0: off). Its objective carries the
+  // guess penalty from the last pose, the stop hypothesis' own guess, not from the prediction.
   double still_seed_turn_rad = 0.0;
 
   std::optional<OptionError> Validate() const;
