@@ -2,7 +2,7 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
 semmap_add_library(shelves
   SOURCES src/slot_evaluation.cpp src/slot_edits.cpp src/radius_grid.cpp src/shape_classification.cpp
-          src/pole_detection.cpp src/bay_lattice.cpp src/band_cells.cpp src/pole_directions.cpp src/shelf_detector.cpp src/shelves_render.cpp
+          src/pole_detection.cpp src/bay_lattice.cpp src/band_cells.cpp src/face_evidence.cpp src/pole_directions.cpp src/shelf_detector.cpp src/shelves_render.cpp
   PUBLIC_LIBS semmap::core semmap::occupancy
   PRIVATE_LIBS opencv_core opencv_imgcodecs opencv_imgproc)
 target_include_directories(semmap_shelves SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -12,6 +12,7 @@
 #include "semmap/core/format.hpp"
 #include "semmap/shelves/band_cells.hpp"
 #include "semmap/shelves/disjoint_sets.hpp"
+#include "semmap/shelves/face_evidence.hpp"
 #include "semmap/shelves/pole_directions.hpp"
 
 namespace semmap::shelves {
@@ -407,56 +408,9 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
   });
 
   // 4. Rows across, depth, accessible faces, bays and slots.
-  // Evidence along a face: the share of its length (one step per cell) at which the strip of cells
-  // from_m to to_m beyond it passes `passes` (the strip's points, nearest first).
   const BandCells floor_cells(floor_cells_m, out.band_cell_m);
-  std::vector<Eigen::Vector2d> strip;
-  const auto face_share = [&](const Segment& s, double v_face, double sign, double u_lo, double u_hi, double from_m,
-                              double to_m, const auto& passes) {
-    const double cell = out.band_cell_m;
-    const int steps = std::max(1, static_cast<int>((u_hi - u_lo) / cell));
-    const int samples = static_cast<int>(std::floor((to_m - from_m) / cell + 1e-9)) + 1;
-    int passing = 0;
-    for (int k = 0; k < steps; ++k) {
-      const double u = u_lo + (k + 0.5) * (u_hi - u_lo) / steps;
-      strip.clear();
-      for (int j = 0; j < samples; ++j) {
-        strip.push_back(s.origin_m + along(s.yaw_rad) * u + across(s.yaw_rad) * (v_face + sign * (from_m + j * cell)));
-      }
-      passing += passes(strip);
-    }
-    return static_cast<double>(passing) / steps;
-  };
-  // Blocked: structure 0.25 m to wall_clearance_m beyond the face. A wall there covers nearly all
-  // of it; clutter, people caught in the map and ghosts of a slightly misaligned pass cover patches.
-  const auto blocked_share = [&](const Segment& s, double v_face, double sign, double u_lo, double u_hi) {
-    return face_share(s, v_face, sign, u_lo, u_hi, 0.25, options.wall_clearance_m, [&](const auto& points) {
-      return std::any_of(points.begin(), points.end(), [&](const Eigen::Vector2d& p) { return band_cells.contains(p); });
-    });
-  };
-  // Free: floor points and nothing in the band over kFreeStripShare of the strip that starts 0.3 m
-  // out and is free_strip_m long. Behind a single rack against a wall, the wall and the floor the
-  // rack hides are not free; an aisle is.
-  const double free_strip_m = std::min(out.aisle_width_m, options.max_free_strip_m);
-  constexpr double kFreeStripShare = 0.7;  // people, clutter and unseen patches cover the rest
-  const auto free_share = [&](const Segment& s, double v_face, double sign, double u_lo, double u_hi) {
-    return face_share(s, v_face, sign, u_lo, u_hi, 0.3, 0.3 + free_strip_m, [&](const auto& points) {
-      const auto free_cells = std::count_if(points.begin(), points.end(), [&](const Eigen::Vector2d& p) {
-        return floor_cells.contains(p) && !band_cells.contains(p);
-      });
-      return static_cast<double>(free_cells) >= kFreeStripShare * static_cast<double>(points.size());
-    });
-  };
-  // Seen: anything at all (floor or structure) within kOutsideSearch_m beyond the face. Nothing is
-  // outside the building, a wall row taken into a rack; an aisle the robot never drove shows the
-  // next rack or the floor somewhere along it.
-  constexpr double kOutsideSearch_m = 6.0;
-  const auto seen_share = [&](const Segment& s, double v_face, double sign, double u_lo, double u_hi) {
-    return face_share(s, v_face, sign, u_lo, u_hi, 0.3, kOutsideSearch_m, [&](const auto& points) {
-      return std::any_of(points.begin(), points.end(),
-                         [&](const Eigen::Vector2d& p) { return floor_cells.contains(p) || band_cells.contains(p); });
-    });
-  };
+  const FaceEvidence evidence(band_cells, floor_cells, out.band_cell_m, options.wall_clearance_m,
+                              std::min(out.aisle_width_m, options.max_free_strip_m));
   constexpr double kOutsideSeenShare = 0.2;
   const double max_depth = max_rack_depth(options);
   int rack_number = 0;
@@ -515,9 +469,9 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
     };
     std::vector<Face> faces;
     for (const auto& [row, sign, side] : {std::tuple{&rows.back(), +1.0, "left"}, {&rows.front(), -1.0, "right"}}) {
-      const double v_face = row->v_m + sign * options.pole_width_m / 2;
-      faces.push_back({v_face, sign, side, blocked_share(s, v_face, sign, u_lo, u_hi), free_share(s, v_face, sign, u_lo, u_hi),
-                       seen_share(s, v_face, sign, u_lo, u_hi)});
+      const FaceLine line{s.origin_m, s.yaw_rad, row->v_m + sign * options.pole_width_m / 2, sign, u_lo, u_hi};
+      faces.push_back({line.v_face_m, sign, side, evidence.blocked_share(line), evidence.free_share(line),
+                       evidence.seen_share(line)});
     }
     std::vector<Face> open;
     // A double rack's faces are open unless structure stands right beyond them or nothing was seen
