@@ -15,7 +15,7 @@ set_target_properties(semmap_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 semmap_add_test(core_tests
   SOURCES tests/config_test.cpp tests/pcd_test.cpp tests/tum_kitti_test.cpp tests/synthetic_scans_test.cpp
           tests/checksum_test.cpp tests/ply_test.cpp tests/cloud_filters_test.cpp
-          tests/pick_slots_test.cpp tests/output_guard_test.cpp
+          tests/pick_slots_test.cpp tests/output_guard_test.cpp tests/flat_index_map_test.cpp
   LIBS semmap::core)
 # One test program per format family, so they can be worked on and run apart.
 semmap_add_test(core_g2o_tests SOURCES tests/g2o_test.cpp LIBS semmap::core)

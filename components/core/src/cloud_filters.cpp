@@ -4,7 +4,8 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
+
+#include "semmap/core/flat_index_map.hpp"
 
 namespace semmap {
 
@@ -62,9 +63,8 @@ PointCloud voxel_filter(const PointCloud& cloud, double leaf_m) {
     std::uint32_t count = 0;
   };
   constexpr std::int64_t kHalfRange = 1 << 20;  // 21 bits per axis, signed
-  std::unordered_map<std::uint64_t, std::uint32_t> slot_of;
+  FlatIndexMap slot_of(cloud.size() / 2);
   std::vector<Sum> sums;
-  slot_of.reserve(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points[i];
     if (!p.allFinite()) continue;
@@ -77,9 +77,9 @@ PointCloud voxel_filter(const PointCloud& cloud, double leaf_m) {
       }
       key |= static_cast<std::uint64_t>(index + kHalfRange) << (21 * axis);
     }
-    const auto [it, inserted] = slot_of.try_emplace(key, static_cast<std::uint32_t>(sums.size()));
+    const auto [slot, inserted] = slot_of.try_emplace(key, static_cast<std::uint32_t>(sums.size()));
     if (inserted) sums.emplace_back();
-    Sum& sum = sums[it->second];
+    Sum& sum = sums[slot];
     sum.xyz += p.cast<double>();
     if (with_intensity) sum.intensity += cloud.intensity[i];
     ++sum.count;

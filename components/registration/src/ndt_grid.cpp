@@ -19,9 +19,6 @@ std::optional<OptionError> NdtGridOptions::Validate() const {
 }
 
 namespace {
-constexpr std::int64_t kBias = std::int64_t{1} << 20;  // 21 bits per axis
-constexpr std::int64_t kMask = (std::int64_t{1} << 21) - 1;
-
 struct Accumulator {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
@@ -31,41 +28,24 @@ struct Accumulator {
 };
 }  // namespace
 
-std::uint64_t NdtGrid::pack(const Eigen::Vector3i& index) {
-  const auto x = static_cast<std::uint64_t>((std::int64_t{index.x()} + kBias) & kMask);
-  const auto y = static_cast<std::uint64_t>((std::int64_t{index.y()} + kBias) & kMask);
-  const auto z = static_cast<std::uint64_t>((std::int64_t{index.z()} + kBias) & kMask);
-  return (x << 42) | (y << 21) | z;
-}
-
-Eigen::Vector3i NdtGrid::index_of(const Eigen::Vector3d& p) const {
-  const double inv = 1.0 / options_.resolution_m;
-  const auto clampi = [](double v) {
-    const double c = std::floor(v);
-    const double lim = static_cast<double>(kBias - 1);
-    return static_cast<int>(c < -lim ? -lim : (c > lim ? lim : c));
-  };
-  return {clampi(p.x() * inv), clampi(p.y() * inv), options_.planar ? 0 : clampi(p.z() * inv)};
-}
-
-const NdtCell* NdtGrid::find(const Eigen::Vector3i& index) const {
-  const auto it = lookup_.find(pack(index));
-  return it == lookup_.end() ? nullptr : &cells_[it->second];
-}
-
 NdtGrid::NdtGrid(const PointCloud& cloud, const NdtGridOptions& options) : options_(options) {
   if (auto e = options.Validate()) throw std::invalid_argument("NdtGridOptions." + e->field + " " + e->rule);
-  std::unordered_map<std::uint64_t, Accumulator> acc;
+  // Cells keep the order in which the cloud first reaches them, so a grid does not depend on a
+  // hash function's iteration order.
+  lookup_ = FlatIndexMap(cloud.points.size() / 4);
+  std::vector<Accumulator> acc;
   acc.reserve(cloud.points.size() / 4 + 16);
   for (const Eigen::Vector3f& pf : cloud.points) {
     if (!pf.allFinite()) continue;
     const Eigen::Vector3d p = pf.cast<double>();
     const Eigen::Vector3i idx = index_of(p);
-    Accumulator& a = acc[pack(idx)];
-    if (a.count == 0) {
-      a.origin = p;
-      a.index = idx;
+    const auto [slot, inserted] = lookup_.try_emplace(pack(idx), static_cast<std::uint32_t>(acc.size()));
+    if (inserted) {
+      acc.emplace_back();
+      acc.back().origin = p;
+      acc.back().index = idx;
     }
+    Accumulator& a = acc[slot];
     const Eigen::Vector3d d = p - a.origin;
     a.sum += d;
     a.sum_sq.noalias() += d * d.transpose();
@@ -73,9 +53,10 @@ NdtGrid::NdtGrid(const PointCloud& cloud, const NdtGridOptions& options) : optio
     ++finite_points_;
   }
   cells_.reserve(acc.size());
-  lookup_.reserve(acc.size());
   const auto min_count = static_cast<std::size_t>(options.min_points_per_cell);
-  for (const auto& [key, a] : acc) {
+  for (const Accumulator& a : acc) {
+    const std::uint64_t key = pack(a.index);
+    lookup_.assign(key, kNoCell);
     if (a.count < min_count) continue;
     const double n = static_cast<double>(a.count);
     const Eigen::Vector3d mean_d = a.sum / n;
@@ -92,7 +73,7 @@ NdtGrid::NdtGrid(const PointCloud& cloud, const NdtGridOptions& options) : optio
     const double floor_value = std::max(options.min_eigenvalue_ratio * largest, options.min_variance_m2);
     for (int i = 0; i < 3; ++i) ev[i] = ev[i] < floor_value ? floor_value : ev[i];
     cell.covariance = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
-    lookup_.emplace(key, static_cast<std::uint32_t>(cells_.size()));
+    lookup_.assign(key, static_cast<std::uint32_t>(cells_.size()));
     cells_.push_back(cell);
   }
 }

@@ -3,14 +3,15 @@
 // (Biber & Strasser 2003; Magnusson 2009). Cells live in a hash map keyed by packed integer
 // voxel indices, so memory follows the occupied volume, not the bounding box.
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
-#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "semmap/core/flat_index_map.hpp"
 #include "semmap/core/options.hpp"
 #include "semmap/core/point_cloud.hpp"
 
@@ -51,17 +52,37 @@ class NdtGrid {
   std::size_t finite_points() const { return finite_points_; }  // points that entered the grid
 
   // Voxel index of a point (z index is 0 in planar mode).
-  Eigen::Vector3i index_of(const Eigen::Vector3d& p) const;
+  Eigen::Vector3i index_of(const Eigen::Vector3d& p) const {
+    const double inv = 1.0 / options_.resolution_m;
+    const auto clamped = [](double v) {
+      constexpr double limit = static_cast<double>((std::int64_t{1} << 20) - 1);  // pack()'s 21 bits
+      const double c = std::floor(v);
+      return static_cast<int>(c < -limit ? -limit : (c > limit ? limit : c));
+    };
+    return {clamped(p.x() * inv), clamped(p.y() * inv), options_.planar ? 0 : clamped(p.z() * inv)};
+  }
   // The kept cell with this index, or nullptr.
-  const NdtCell* find(const Eigen::Vector3i& index) const;
+  const NdtCell* find(const Eigen::Vector3i& index) const {
+    const std::optional<std::uint32_t> slot = lookup_.find(pack(index));
+    return slot && *slot != kNoCell ? &cells_[*slot] : nullptr;
+  }
   const NdtCell* find_containing(const Eigen::Vector3d& p) const { return find(index_of(p)); }
 
-  static std::uint64_t pack(const Eigen::Vector3i& index);
+  // 21 bits per axis (indices are clamped to +-2^20 by index_of), so a key is < 2^63.
+  static std::uint64_t pack(const Eigen::Vector3i& index) {
+    constexpr std::int64_t bias = std::int64_t{1} << 20;
+    constexpr std::int64_t mask = (std::int64_t{1} << 21) - 1;
+    const auto x = static_cast<std::uint64_t>((std::int64_t{index.x()} + bias) & mask);
+    const auto y = static_cast<std::uint64_t>((std::int64_t{index.y()} + bias) & mask);
+    const auto z = static_cast<std::uint64_t>((std::int64_t{index.z()} + bias) & mask);
+    return (x << 42) | (y << 21) | z;
+  }
 
  private:
   NdtGridOptions options_;
   std::vector<NdtCell> cells_;
-  std::unordered_map<std::uint64_t, std::uint32_t> lookup_;
+  static constexpr std::uint32_t kNoCell = ~std::uint32_t{0};  // a voxel with points but no kept cell
+  FlatIndexMap lookup_;
   std::size_t finite_points_ = 0;
 };
 
