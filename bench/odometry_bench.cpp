@@ -217,6 +217,7 @@ bool apply_setting(odometry::LidarOdometryOptions& o, const std::string& kv) {
   else if (key == "coarse_tolerance_factor") o.coarse_tolerance_factor_3d = v;  // the bench's lidar is 3D
   else if (key == "outlier_ratio") o.registration.outlier_ratio = v;
   else if (key == "coarse_level_without_wheel_m") o.coarse_level_without_wheel_m = v;
+  else if (key == "floor_cells_height_only") o.floor_cells_height_only = v != 0;
   else if (key == "resolutions_m") {  // comma-separated, coarse to fine; the 3D levels (resolutions_3d_m)
     o.resolutions_3d_m.clear();
     std::stringstream ss(value);

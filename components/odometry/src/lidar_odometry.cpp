@@ -60,6 +60,10 @@ std::optional<OptionError> LidarOdometryOptions::Validate() const {
     return e;
   }
   if (auto e = require_non_negative("coarse_level_without_wheel_m", coarse_level_without_wheel_m)) return e;
+  if (auto e = floor.Validate()) {
+    e->field = "floor." + e->field;
+    return e;
+  }
   if (!registration.planar) {
     if (auto e = scan_registration().Validate()) {
       if (e->field == "resolutions_m") e->field = "resolutions_3d_m";
@@ -180,7 +184,14 @@ OdometryStep LidarOdometry::process_impl(const PointCloud& scan_sensor,
     const std::size_t first_level = has_coarse_level_ && wheel_predicted ? 1 : 0;
     std::vector<NdtGrid> scan_grids;
     scan_grids.reserve(grid_options_.size() - first_level);
-    for (std::size_t k = first_level; k < grid_options_.size(); ++k) scan_grids.emplace_back(scan, grid_options_[k]);
+    const std::optional<double> floor_z_m = options_.floor_cells_height_only && !options_.registration.planar
+                                                ? estimate_floor_z(scan, options_.floor)
+                                                : std::nullopt;
+    for (std::size_t k = first_level; k < grid_options_.size(); ++k) {
+      NdtGridOptions level = grid_options_[k];
+      level.floor_z_m = floor_z_m;
+      scan_grids.emplace_back(scan, level);
+    }
     const std::span<const NdtGrid> map_grids = std::span<const NdtGrid>(*map_grids_).subspan(first_level);
     const auto prior_at = [&](const Eigen::Isometry3d& T) -> std::optional<RegistrationPrior> {
       if (!options_.use_prior) return std::nullopt;

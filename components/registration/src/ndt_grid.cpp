@@ -15,6 +15,10 @@ std::optional<OptionError> NdtGridOptions::Validate() const {
   if (auto e = require_in_range("min_points_per_cell", min_points_per_cell, 3, 1000000)) return e;
   if (auto e = require_in_range("min_eigenvalue_ratio", min_eigenvalue_ratio, 1e-9, 1.0)) return e;
   if (auto e = require_non_negative("min_variance_m2", min_variance_m2)) return e;
+  if (floor_z_m && !std::isfinite(*floor_z_m)) return OptionError{"floor_z_m", "must be finite"};
+  if (auto e = require_non_negative("floor_band_m", floor_band_m)) return e;
+  if (auto e = require_non_negative("floor_max_sigma_z_m", floor_max_sigma_z_m)) return e;
+  if (auto e = require_positive("floor_widen_cells", floor_widen_cells)) return e;
   return std::nullopt;
 }
 
@@ -54,6 +58,10 @@ NdtGrid::NdtGrid(const PointCloud& cloud, const NdtGridOptions& options) : optio
   }
   cells_.reserve(acc.size());
   const auto min_count = static_cast<std::size_t>(options.min_points_per_cell);
+  const bool has_floor = !options.planar && options.floor_z_m.has_value();
+  const double floor_z = has_floor ? *options.floor_z_m : 0.0;
+  const double floor_var_xy = std::pow(options.floor_widen_cells * options.resolution_m, 2);
+  const double floor_max_var_z = options.floor_max_sigma_z_m * options.floor_max_sigma_z_m;
   for (const Accumulator& a : acc) {
     const std::uint64_t key = pack(a.index);
     lookup_.assign(key, kNoCell);
@@ -73,6 +81,11 @@ NdtGrid::NdtGrid(const PointCloud& cloud, const NdtGridOptions& options) : optio
     const double floor_value = std::max(options.min_eigenvalue_ratio * largest, options.min_variance_m2);
     for (int i = 0; i < 3; ++i) ev[i] = ev[i] < floor_value ? floor_value : ev[i];
     cell.covariance = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
+    if (has_floor && std::abs(cell.mean.z() - floor_z) <= options.floor_band_m &&
+        cell.sample_covariance(2, 2) <= floor_max_var_z) {
+      const double z_var = cell.covariance(2, 2);
+      cell.covariance = Eigen::Vector3d(floor_var_xy, floor_var_xy, z_var).asDiagonal();
+    }
     lookup_.assign(key, static_cast<std::uint32_t>(cells_.size()));
     cells_.push_back(cell);
   }

@@ -19,6 +19,7 @@
 #include "semmap/core/options.hpp"
 #include "semmap/registration/correlative_2d.hpp"
 #include "semmap/registration/d2d_registration.hpp"
+#include "semmap/registration/floor_height.hpp"
 
 namespace semmap::odometry {
 
@@ -50,6 +51,12 @@ struct LidarOdometryOptions {
   // wheel increment is close enough not to need it. The local map keeps this level's grid too.
   // Chosen on coop_like (docs/performance.md, "Odometry beside KISS-ICP").
   double coarse_level_without_wheel_m = 4.0;
+  // 3D lidars: the scan's cells on the floor (its height found in the scan, estimate_floor_z)
+  // constrain height, roll and pitch only. The rings a spinning lidar draws on the floor move with
+  // it and pulled each scan after a keyframe back towards that keyframe's pose (open_103 without
+  // wheel odometry: a stand-still at every keyframe, 1.36 m ATE; docs/performance.md).
+  bool floor_cells_height_only = true;
+  FloorHeightOptions floor;
   double min_range_m = 0.5;              // m, closer returns are the robot itself
   double max_range_m = 60.0;             // m
   double voxel_m = 0.2;                  // m, leaf of the scan's voxel filter (0: off)

@@ -17,6 +17,7 @@ inline void read_odometry_options(const config::Node& params, LidarOdometryOptio
   o.max_range_m = params.optional("max_range_m", o.max_range_m);
   o.voxel_m = params.optional("voxel_m", o.voxel_m);
   o.coarse_level_without_wheel_m = params.optional("coarse_level_without_wheel_m", o.coarse_level_without_wheel_m);
+  o.floor_cells_height_only = params.optional("floor_cells_height_only", o.floor_cells_height_only);
   o.keyframe_translation_m = params.optional("keyframe_translation_m", o.keyframe_translation_m);
   o.keyframe_rotation_rad = params.optional("keyframe_rotation_deg", o.keyframe_rotation_rad * 180.0 / M_PI) * M_PI / 180.0;
   o.local_map_keyframes = params.optional("local_map_keyframes", o.local_map_keyframes);

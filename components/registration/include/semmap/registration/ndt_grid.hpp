@@ -25,6 +25,14 @@ struct NdtGridOptions {
   // 2D mode for z = 0 data: cells are keyed on (x, y) only and the degenerate axis is regularised
   // by the same eigenvalue clamp.
   bool planar = false;
+  // A floor at this height (m, grid frame; estimate_floor_z): a cell whose mean lies within
+  // floor_band_m of it and whose points spread less than floor_max_sigma_z_m vertically gets a
+  // horizontal spread of floor_widen_cells x resolution_m, so that it constrains height, roll and
+  // pitch but not where the sensor is on the floor (floor_height.hpp says why). Not in planar mode.
+  std::optional<double> floor_z_m;
+  double floor_band_m = 0.15;
+  double floor_max_sigma_z_m = 0.05;
+  double floor_widen_cells = 2.0;
 
   std::optional<OptionError> Validate() const;
 };
