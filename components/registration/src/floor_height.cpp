@@ -1,8 +1,9 @@
 #include "semmap/registration/floor_height.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <map>
+#include <vector>
 
 namespace semmap {
 
@@ -16,21 +17,24 @@ std::optional<OptionError> FloorHeightOptions::Validate() const {
 
 std::optional<double> estimate_floor_z(const PointCloud& scan, const FloorHeightOptions& options) {
   const double top = scan.sensor_origin.z() - options.min_depth_below_sensor_m;
-  std::map<long, std::size_t> votes;
-  std::size_t voters = 0;
-  for (const auto& p : scan.points) {
-    if (!p.allFinite() || p.z() > top) continue;
-    ++votes[std::lround(std::floor(p.z() / options.bin_m))];
-    ++voters;
-  }
+  // The most common bin, the lowest of equals: sorted bins, counted run by run (no per-point
+  // allocation on the odometry's path).
+  std::vector<long> bins;
+  for (const auto& p : scan.points)
+    if (p.allFinite() && p.z() <= top) bins.push_back(std::lround(std::floor(p.z() / options.bin_m)));
+  const std::size_t voters = bins.size();
   if (voters < static_cast<std::size_t>(options.min_points)) return std::nullopt;
+  std::sort(bins.begin(), bins.end());
   long best_bin = 0;
   std::size_t best = 0;
-  for (const auto& [bin, count] : votes) {
-    if (count > best) {
-      best = count;
-      best_bin = bin;
+  for (std::size_t run_start = 0; run_start < voters;) {
+    std::size_t run_end = run_start;
+    while (run_end < voters && bins[run_end] == bins[run_start]) ++run_end;
+    if (run_end - run_start > best) {
+      best = run_end - run_start;
+      best_bin = bins[run_start];
     }
+    run_start = run_end;
   }
   if (static_cast<double>(best) < options.min_share * static_cast<double>(voters)) return std::nullopt;
   const double centre = (static_cast<double>(best_bin) + 0.5) * options.bin_m;

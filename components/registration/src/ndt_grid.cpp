@@ -62,10 +62,9 @@ NdtGrid::NdtGrid(const PointCloud& cloud, const NdtGridOptions& options) : optio
   const double floor_z = has_floor ? *options.floor_z_m : 0.0;
   const double floor_var_xy = std::pow(options.floor_widen_cells * options.resolution_m, 2);
   const double floor_max_var_z = options.floor_max_sigma_z_m * options.floor_max_sigma_z_m;
-  for (const Accumulator& a : acc) {
-    const std::uint64_t key = pack(a.index);
-    lookup_.assign(key, kNoCell);
-    if (a.count < min_count) continue;
+  // A voxel whose points give no cell keeps kNoCell, so find() tells it from an empty voxel's miss.
+  const auto make_cell = [&](const Accumulator& a) -> std::optional<NdtCell> {
+    if (a.count < min_count) return std::nullopt;
     const double n = static_cast<double>(a.count);
     const Eigen::Vector3d mean_d = a.sum / n;
     NdtCell cell;
@@ -77,7 +76,7 @@ NdtGrid::NdtGrid(const PointCloud& cloud, const NdtGridOptions& options) : optio
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cell.sample_covariance);
     Eigen::Vector3d ev = es.eigenvalues();
     const double largest = ev.maxCoeff();
-    if (!(largest > 1e-12)) continue;  // all points identical: no usable distribution
+    if (!(largest > 1e-12)) return std::nullopt;  // all points identical: no usable distribution
     const double floor_value = std::max(options.min_eigenvalue_ratio * largest, options.min_variance_m2);
     for (int i = 0; i < 3; ++i) ev[i] = ev[i] < floor_value ? floor_value : ev[i];
     cell.covariance = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
@@ -86,8 +85,12 @@ NdtGrid::NdtGrid(const PointCloud& cloud, const NdtGridOptions& options) : optio
       const double z_var = cell.covariance(2, 2);
       cell.covariance = Eigen::Vector3d(floor_var_xy, floor_var_xy, z_var).asDiagonal();
     }
-    lookup_.assign(key, static_cast<std::uint32_t>(cells_.size()));
-    cells_.push_back(cell);
+    return cell;
+  };
+  for (const Accumulator& a : acc) {
+    std::optional<NdtCell> cell = make_cell(a);
+    lookup_.assign(pack(a.index), cell ? static_cast<std::uint32_t>(cells_.size()) : kNoCell);
+    if (cell) cells_.push_back(std::move(*cell));
   }
 }
 

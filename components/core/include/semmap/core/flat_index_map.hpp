@@ -22,37 +22,24 @@ class FlatIndexMap {
   std::pair<std::uint32_t, bool> try_emplace(std::uint64_t key, std::uint32_t new_slot) {
     if (key == kEmptyKey) throw std::invalid_argument("FlatIndexMap: the all-ones key is reserved");
     if ((size_ + 1) * 2 > entries_.size()) rehash(entries_.size() * 2);
-    for (std::size_t i = home(key);; i = (i + 1) & mask_) {
-      Entry& e = entries_[i];
-      if (e.key == key) return {e.slot, false};
-      if (e.key == kEmptyKey) {
-        e = {key, new_slot};
-        ++size_;
-        return {new_slot, true};
-      }
-    }
+    Entry& e = entries_[probe(key)];
+    if (e.key == key) return {e.slot, false};
+    e = {key, new_slot};
+    ++size_;
+    return {new_slot, true};
   }
 
   std::optional<std::uint32_t> find(std::uint64_t key) const {
     if (key == kEmptyKey) return std::nullopt;
-    for (std::size_t i = home(key);; i = (i + 1) & mask_) {
-      const Entry& e = entries_[i];
-      if (e.key == key) return e.slot;
-      if (e.key == kEmptyKey) return std::nullopt;
-    }
+    const Entry& e = entries_[probe(key)];
+    return e.key == key ? std::optional<std::uint32_t>(e.slot) : std::nullopt;
   }
 
   // Replaces the slot of a key that is present (no-op otherwise).
   void assign(std::uint64_t key, std::uint32_t slot) {
     if (key == kEmptyKey) return;
-    for (std::size_t i = home(key);; i = (i + 1) & mask_) {
-      Entry& e = entries_[i];
-      if (e.key == key) {
-        e.slot = slot;
-        return;
-      }
-      if (e.key == kEmptyKey) return;
-    }
+    Entry& e = entries_[probe(key)];
+    if (e.key == key) e.slot = slot;
   }
 
   std::size_t size() const { return size_; }
@@ -68,6 +55,13 @@ class FlatIndexMap {
     std::size_t c = 16;
     while (c < 2 * keys) c *= 2;
     return c;
+  }
+
+  // The entry holding key, or the empty entry where it would go (the table is never full).
+  std::size_t probe(std::uint64_t key) const {
+    std::size_t i = home(key);
+    while (entries_[i].key != key && entries_[i].key != kEmptyKey) i = (i + 1) & mask_;
+    return i;
   }
 
   // Fibonacci hashing: neighbouring voxel keys spread over the table.
