@@ -59,6 +59,27 @@ struct Segment {
 
 double max_rack_depth(const ShelfOptions& o) { return 2 * o.pallet_depth_m + 0.8; }
 
+// The share of the lattice's bays along which the band's top view is unbroken, between the
+// uprights, along the front or the back row: the load beams (and the goods on them) that every
+// rack has. One row suffices, since a wall or goods may hide the other from the sensor.
+double unbroken_bay_share(const BandCells& band_cells, const Segment& s, const BayLattice& lat, const std::vector<Row>& rows,
+                          const ShelfOptions& o) {
+  if (lat.bays() <= 0) return 0.0;
+  int unbroken = 0;
+  for (int bay = 0; bay < lat.bays(); ++bay) {
+    for (const Row* row : {&rows.front(), &rows.back()}) {
+      const Eigen::Vector2d on_row = s.origin_m + across(s.yaw_rad) * row->v_m;
+      const Eigen::Vector2d a = on_row + along(s.yaw_rad) * (lat.u(bay) + o.pole_width_m / 2);
+      const Eigen::Vector2d b = on_row + along(s.yaw_rad) * (lat.u(bay + 1) - o.pole_width_m / 2);
+      if (band_cells.continuous(a, b, o.row_gap_m / 2, 0.0)) {
+        ++unbroken;
+        break;
+      }
+    }
+  }
+  return static_cast<double>(unbroken) / lat.bays();
+}
+
 // A pole group deeper than a double rack is racks chained across aisles by stray poles (clutter,
 // people, goods edges in the aisle): its rows, weakest first, are dropped until the rest falls
 // apart at gaps a rack's rows never have (1.5 pallet depths) into pieces no deeper than a rack.
@@ -284,6 +305,7 @@ std::optional<OptionError> ShelfOptions::Validate() const {
   if (auto e = require_in_range("open_face_free_share", open_face_free_share, 0.0, 1.0)) return e;
   if (auto e = require_in_range("max_free_strip_m", max_free_strip_m, 0.5, 20.0)) return e;
   if (auto e = require_in_range("snap_angle_rad", snap_angle_rad, 0.0, M_PI / 4)) return e;
+  if (auto e = require_in_range("min_beam_share", min_beam_share, 0.0, 1.0)) return e;
   if (!(lattice.min_spacing_m > 0 && lattice.min_spacing_m < lattice.max_spacing_m)) {
     return OptionError{"lattice.min_spacing_m", "must be > 0 and below lattice.max_spacing_m"};
   }
@@ -443,6 +465,14 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
     lat.first = 0;
     const int per_bay = static_cast<int>(std::floor((lat.spacing_m - options.pole_width_m) / options.pallet_along_m + 1e-9));
     if (per_bay < 1) continue;
+    const double beam_share = unbroken_bay_share(band_cells, s, lat, rows, options);
+    if (beam_share < options.min_beam_share) {
+      out.notes.push_back("a pole group of " + std::to_string(lat.bays()) + " bays at (" + format_number(s.origin_m.x()) +
+                          ", " + format_number(s.origin_m.y()) + ") m with structure unbroken along " +
+                          format_number(std::round(100 * beam_share)) + " % of them (no load beams: block stacks, people) dropped");
+      for (const auto& p : s.poles_m) out.other_poles_m.push_back(p);
+      continue;
+    }
     const double u_lo = lat.u(lat.first), u_hi = lat.u(lat.last);
     RackDetection rack;
     char name[16];
@@ -456,6 +486,7 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
     rack.poles_m = s.poles_m;
     rack.pole_spacing_m = lat.spacing_m;
     rack.bays = lat.bays();
+    rack.beam_share = beam_share;
     // Faces: the outer rows. A single rack has one open face, the one without structure (a wall)
     // right behind it; a double rack's faces are both open unless something stands there. With
     // one row seen (the back hidden by goods or a wall), that row is the face, on either side.

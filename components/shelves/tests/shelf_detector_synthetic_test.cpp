@@ -153,6 +153,34 @@ TEST(ShelfDetectorSynthetic, ADoubleRackFaceWithNothingSeenBeyondItIsClosed) {
   for (const auto& slot : d.slots) EXPECT_NEAR(slot.center_m.y(), 1.35 - 0.6, 0.08) << slot.id;
 }
 
+// Uprights with nothing between them (block stacks' corners, a row of columns, people) stand on
+// a lattice as a rack's do, but no load beam joins them: not a rack. The same frames with beams,
+// 6 m away, are one.
+TEST(ShelfDetectorSynthetic, PolesWithoutBeamsBetweenThemAreNoRack) {
+  PointCloud cloud = warehouse_floor(20, 14);
+  add_double_rack(cloud, 0.0, 0.0, 5, 3.0);
+  const double w = 0.1;
+  for (int k = 0; k <= 5; ++k) {
+    for (double v : {-1.3, -0.15, 0.15, 1.3}) {
+      const double x = k * 3.0, y = 8.0 + v;
+      add_box_surface(cloud, {x - w / 2, y - w / 2, 0.0}, {x + w / 2, y + w / 2, 5.0}, 0.05);
+    }
+  }
+  ShelfOptions options;
+  options.poles.shape.line_threshold = 0.75;
+  const ShelfDetection d = detect_shelves(cloud, options);
+  ASSERT_EQ(d.racks.size(), 1u);
+  EXPECT_NEAR(d.racks[0].center_m.y(), 0.0, 0.1);
+  EXPECT_DOUBLE_EQ(d.racks[0].beam_share, 1.0);
+  EXPECT_EQ(d.slots.size(), 30u);
+  bool noted = false;
+  for (const auto& note : d.notes) noted = noted || note.find("no load beams") != std::string::npos;
+  EXPECT_TRUE(noted);
+
+  options.min_beam_share = 0.0;  // without the rule the bare frames pass as a second rack
+  EXPECT_EQ(detect_shelves(cloud, options).racks.size(), 2u);
+}
+
 TEST(ShelfDetectorSynthetic, AFloorWithoutPolesGivesNoSlotsAndSaysWhy) {
   const ShelfDetection d = detect_shelves(warehouse_floor(10, 10), ShelfOptions{});
   EXPECT_TRUE(d.slots.empty());

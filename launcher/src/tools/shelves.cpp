@@ -55,11 +55,11 @@ int run_shelves(const ShelvesArgs& args) {
               site.options.pole_spacing_m ? "" : " (estimated)", d.aisle_width_m,
               site.options.aisle_width_m ? "" : " (estimated)", d.time_ms / 1000.0);
   for (const auto& rack : d.racks) {
-    std::printf("  %s at (%.2f, %.2f) m, yaw %.1f deg, %.2f x %.2f m, %s, open %s, %d bays of %.2f m, %zu poles\n", rack.name.c_str(),
+    std::printf("  %s at (%.2f, %.2f) m, yaw %.1f deg, %.2f x %.2f m, %s, open %s, %d bays of %.2f m, %zu poles, beams along %.0f %% of bays\n", rack.name.c_str(),
                 rack.center_m.x(), rack.center_m.y(), rack.yaw_rad * 180.0 / M_PI, rack.length_m, rack.depth_m,
                 rack.double_sided ? "double" : "single",
                 rack.accessible_sides.empty() ? "none" : (rack.accessible_sides.size() == 2 ? "both" : rack.accessible_sides[0].c_str()),
-                rack.bays, rack.pole_spacing_m, rack.poles_m.size());
+                rack.bays, rack.pole_spacing_m, rack.poles_m.size(), 100 * rack.beam_share);
   }
   std::printf("wrote %s and its .geojson%s%s\n", args.out_path.c_str(), args.png_path.empty() ? "" : ", ",
               args.png_path.c_str());

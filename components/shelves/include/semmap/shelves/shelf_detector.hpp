@@ -46,6 +46,10 @@ struct ShelfOptions {
   double open_face_free_share = 0.5;
   double max_free_strip_m = 1.5;
   double snap_angle_rad = 0.26;   // 15 deg: racks this close to the dominant direction take it
+  // A rack's load beams run the whole bay between its uprights, so the band's top view is unbroken
+  // along an outer row of nearly every bay. Block stacks stand apart (their corners pass as poles)
+  // and a pole group across open floor has gaps: fewer unbroken bays than this share, no rack.
+  double min_beam_share = 0.75;
 
   std::optional<OptionError> Validate() const;
 };
@@ -60,6 +64,7 @@ struct RackDetection {
   std::vector<Eigen::Vector2d> poles_m;       // the poles on its lattice
   double pole_spacing_m = 0.0;
   int bays = 0;
+  double beam_share = 0.0;  // share of its bays with the band unbroken along an outer row (load beams)
 };
 
 struct ShelfDetection {

@@ -33,6 +33,7 @@ inline void read_shelf_options(const config::Node& params, ShelfOptions& o) {
   o.voxel_m = params.optional("voxel_m", o.voxel_m);
   o.pole_width_m = params.optional("pole_width_m", o.pole_width_m);
   o.min_rack_poles = params.optional("min_rack_poles", o.min_rack_poles);
+  o.min_beam_share = params.optional("min_beam_share", o.min_beam_share);
   params.check(o.Validate());
 }
 
