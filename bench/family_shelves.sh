@@ -30,8 +30,9 @@ for kind in "${kinds[@]}"; do
     fi
     truth_racks=$(python3 -c "import json; print(len(json.load(open('$d/sim/ground_truth/racks.json'))['racks']))" 2>/dev/null || echo "?")
     out=$($semmap shelves "$d/sim/robot1/true_map.pcd" --site "$profile" --out "$d/slots.json" --png "$d/overlay.png" 2>/dev/null)
-    racks=$(echo "$out" | head -1 | sed -E 's/^([0-9]+) racks.*/\1/')
-    secs=$(echo "$out" | head -1 | sed -E 's/.*; ([0-9.]+) s$/\1/')
+    first_line=${out%%$'\n'*}  # not `echo | head -1`: under pipefail echo's SIGPIPE ended the run
+    racks=$(sed -E 's/^([0-9]+) racks.*/\1/' <<< "$first_line")
+    secs=$(sed -E 's/.*; ([0-9.]+) s$/\1/' <<< "$first_line")
     json=$($semmap eval-shelves --detected "$d/slots.json" --truth "$d/sim/ground_truth/pick_slots.json" --json)
     row=$(python3 -c "import json,sys; r=json.loads(sys.argv[1]); n=r['true_positives']+r['false_negatives']; print('| $kind | $seed | $truth_racks | %d | $racks | %d | %d | %d | %.3f | $secs |' % (n, r['true_positives'], r['false_positives'], r['false_negatives'], r['f1']))" "$json")
     echo "$row"

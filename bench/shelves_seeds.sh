@@ -28,8 +28,9 @@ for world in orkla_like coop_like; do
       if [ $cloud = true ]; then input=$d/sim/robot1/true_map.pcd; align=(); else
         input=$d/map/map.pcd; align=(--trajectory "$d/map/trajectory.tum" --align-to "$d/sim/robot1/poses.tum"); fi
       out=$($semmap shelves "$input" --site "${site[$world]}" --out "$d/$cloud/slots.json" --png "$d/$cloud/overlay.png" 2>/dev/null)
-      racks=$(echo "$out" | head -1 | sed -E 's/^([0-9]+) racks.*/\1/')
-      secs=$(echo "$out" | head -1 | sed -E 's/.*; ([0-9.]+) s$/\1/')
+      first_line=${out%%$'\n'*}  # not `echo | head -1`: under pipefail echo's SIGPIPE can end the run
+      racks=$(sed -E 's/^([0-9]+) racks.*/\1/' <<< "$first_line")
+      secs=$(sed -E 's/.*; ([0-9.]+) s$/\1/' <<< "$first_line")
       json=$($semmap eval-shelves --detected "$d/$cloud/slots.json" --truth "$d/sim/ground_truth/pick_slots.json" "${align[@]}" --json)
       python3 -c "import json,sys; r=json.loads(sys.argv[1]); print('| $world | $seed | $cloud | $racks | %d | %d | %d | %.3f | $secs |' % (r['true_positives'], r['false_positives'], r['false_negatives'], r['f1']))" "$json"
     done

@@ -275,7 +275,23 @@ RackGrouping group_racks(const std::vector<Pole>& poles, double axis_yaw, const 
     }
     grouping.racks.push_back({std::move(s), *lattice});  // all its poles: the common spacing may refit them
   }
-  for (const RackCandidate& r : grouping.racks) grouping.poles_on += r.lattice.poles_on;
+  // What the axis explains, counted over the racks that can stand. Not racks across the axis: they
+  // were linked only by the short links across it (a pallet depth and a half), so goods edges chop
+  // one long rack into pieces that each fit a lattice of their own and together put more poles
+  // "on lattices" than the whole rack does (tuning worlds open/6, 8, 9: 15 pieces beat 3 racks
+  // by 3 poles); racks that run that way are the other axis's to explain. And not pole groups
+  // without load beams (step 4 drops them): block stacks line up along either axis.
+  for (const RackCandidate& r : grouping.racks) {
+    const bool across_axis = std::abs(wrap_half_pi(r.segment.yaw_rad - axis_yaw - M_PI / 2)) < 1e-9;
+    if (across_axis) continue;
+    std::vector<Eigen::Vector2d> on;
+    for (std::size_t i = 0; i < r.segment.poles_m.size(); ++i) {
+      if (r.lattice.on_lattice[i]) on.push_back(r.segment.poles_m[i]);
+    }
+    const std::vector<Row> rows = rows_of(on, r.segment.origin_m, r.segment.yaw_rad, options.row_gap_m);
+    if (unbroken_bay_share(band_cells, r.segment, r.lattice, rows, options) < options.min_beam_share) continue;
+    grouping.poles_on += r.lattice.poles_on;
+  }
   return grouping;
 }
 
