@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <stdexcept>
 
@@ -58,6 +59,34 @@ struct Segment {
 };
 
 double max_rack_depth(const ShelfOptions& o) { return 2 * o.pallet_depth_m + 0.8; }
+
+// An outer row of one pole is no row of the rack: a rack's rows have an upright at every frame,
+// while a person or a pallet standing off the rack's end, within the links across, adds a lone
+// pole that made a single rack double and put its slots in the aisle (tuning world open/10).
+// Such poles go to `dropped`, outermost first, while more than one row is left, and only when
+// the rest is still a rack (min_rack_poles): a short piece of a rack may show one pole per row.
+void drop_lone_outer_rows(Segment& s, double row_gap_m, int min_rack_poles, std::vector<Eigen::Vector2d>& dropped) {
+  std::vector<std::pair<double, Eigen::Vector2d>> by_v;
+  for (const auto& p : s.poles_m) by_v.push_back({(p - s.origin_m).dot(across(s.yaw_rad)), p});
+  std::sort(by_v.begin(), by_v.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::pair<std::size_t, std::size_t>> rows;  // [begin, end) in by_v
+  for (std::size_t k = 0; k < by_v.size(); ++k) {
+    if (k == 0 || by_v[k].first - by_v[k - 1].first > row_gap_m) rows.push_back({k, k});
+    rows.back().second = k + 1;
+  }
+  std::size_t front = 0, back = rows.size();
+  const auto lone = [&](std::size_t r) { return rows[r].second - rows[r].first < 2; };
+  while (back - front > 1 && lone(front)) ++front;
+  while (back - front > 1 && lone(back - 1)) --back;
+  if (front == 0 && back == rows.size()) return;
+  if (static_cast<int>(rows[back - 1].second - rows[front].first) < min_rack_poles) return;
+  s.poles_m.clear();
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    for (std::size_t k = rows[r].first; k < rows[r].second; ++k) {
+      (r >= front && r < back ? s.poles_m : dropped).push_back(by_v[k].second);
+    }
+  }
+}
 
 // The share of the lattice's bays along which the band's top view is unbroken, between the
 // uprights, along the front or the back row: the load beams (and the goods on them) that every
@@ -438,6 +467,22 @@ ShelfDetection detect_shelves(const PointCloud& map_cloud, const ShelfOptions& o
       (r.lattice.on_lattice[i] ? on : out.other_poles_m).push_back(r.segment.poles_m[i]);
     }
     r.segment.poles_m = std::move(on);
+    const std::size_t before = r.segment.poles_m.size();
+    drop_lone_outer_rows(r.segment, options.row_gap_m, options.min_rack_poles, out.other_poles_m);
+    if (r.segment.poles_m.size() == before) continue;
+    // The rack spans the bays of the poles left (a lone pole off its end had stretched it).
+    BayLattice& lat = r.lattice;
+    int first = INT32_MAX, last = INT32_MIN;
+    for (const auto& p : r.segment.poles_m) {
+      const int k = static_cast<int>(std::lround(((p - r.segment.origin_m).dot(along(r.segment.yaw_rad)) - lat.phase_m) / lat.spacing_m));
+      first = std::min(first, k);
+      last = std::max(last, k);
+    }
+    lat.phase_m = lat.u(first);
+    lat.last = last - first;
+    lat.first = 0;
+    lat.on_lattice.assign(r.segment.poles_m.size(), true);
+    lat.poles_on = r.segment.poles_m.size();
   }
   // Names in order of position, so that they stay put across runs on a similar map.
   std::sort(racks.begin(), racks.end(), [](const RackCandidate& a, const RackCandidate& b) {

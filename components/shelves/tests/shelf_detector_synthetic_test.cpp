@@ -181,6 +181,23 @@ TEST(ShelfDetectorSynthetic, PolesWithoutBeamsBetweenThemAreNoRack) {
   EXPECT_EQ(detect_shelves(cloud, options).racks.size(), 2u);
 }
 
+// A person or a pallet standing off a single rack's end, in line with its end frame, is one pole
+// in a row of its own; taken as the rack's front row, it made the rack double (2.7 m deep) with
+// slots in the aisle. A row of one pole is no row.
+TEST(ShelfDetectorSynthetic, ALonePoleOffARacksEndIsNoRowOfIt) {
+  PointCloud cloud = warehouse_floor(20, 8);
+  add_single_rack(cloud, 0.0, 0.0, 6, 2.5);
+  add_box_surface(cloud, {-0.05, -1.55, 0.0}, {0.05, -1.45, 1.8}, 0.05);
+  ShelfOptions options;
+  options.poles.shape.line_threshold = 0.75;
+  options.min_pole_height_m = 1.0;
+  const ShelfDetection d = detect_shelves(cloud, options);
+  ASSERT_EQ(d.racks.size(), 1u);
+  EXPECT_FALSE(d.racks[0].double_sided);
+  EXPECT_NEAR(d.racks[0].depth_m, 1.2, 0.05);
+  EXPECT_EQ(d.racks[0].bays, 6);
+}
+
 TEST(ShelfDetectorSynthetic, AFloorWithoutPolesGivesNoSlotsAndSaysWhy) {
   const ShelfDetection d = detect_shelves(warehouse_floor(10, 10), ShelfOptions{});
   EXPECT_TRUE(d.slots.empty());
