@@ -203,6 +203,27 @@ std::optional<BayLattice> without_short_bays(const std::vector<double>& u, const
   return std::nullopt;
 }
 
+// The goods edges of bays holding two pallets can also put a lattice at 2/3 of the bay (or 3/5,
+// ...) that holds every other frame and the edges: a lattice at p/q of the spacing (p > q, in
+// lowest terms) holds only 1/p of a true lattice's poles, but nearly all of the frames when the
+// lattice found was the fraction. So when one at 3/2, 5/3, 4/3, 5/2 or 5/4 of the spacing holds
+// at least kLongerBayShare of the poles on it, the bays are that long (tuning world mixed/2: a
+// rack of 2.49 m bays fitted at 1.66 m, 29 poles on it, 26 of them on the 2.49 m lattice).
+constexpr double kLongerBayShare = 0.8;
+std::optional<BayLattice> without_fractional_bays(const std::vector<double>& u, const BayLattice& lattice,
+                                                  const BayLatticeOptions& o) {
+  if (lattice.poles_on < kShortBayMinPoles) return std::nullopt;
+  std::optional<BayLattice> best;
+  for (double ratio : {3.0 / 2.0, 5.0 / 3.0, 4.0 / 3.0, 5.0 / 2.0, 5.0 / 4.0}) {
+    const double longer_m = ratio * lattice.spacing_m;
+    if (longer_m > o.max_spacing_m) continue;
+    std::optional<BayLattice> longer = fit_bay_lattice(u, o, longer_m);
+    if (!longer || static_cast<double>(longer->poles_on) < kLongerBayShare * static_cast<double>(lattice.poles_on)) continue;
+    if (!best || longer->poles_on > best->poles_on) best = longer;
+  }
+  return best;
+}
+
 struct RackCandidate {
   Segment segment;     // every pole of the group; lattice.on_lattice says which are the rack's
   BayLattice lattice;
@@ -292,6 +313,7 @@ RackGrouping group_racks(const std::vector<Pole>& poles, double axis_yaw, const 
       for (int n = 0; n < 2; ++n) {
         if (std::optional<BayLattice> longer = without_short_bays(u, *lattice, lattice_options)) lattice = longer;
       }
+      if (std::optional<BayLattice> longer = without_fractional_bays(u, *lattice, lattice_options)) lattice = longer;
     }
     if (!lattice) {
       grouping.notes.push_back("a group of " + std::to_string(s.poles_m.size()) + " poles without a regular spacing dropped");

@@ -198,6 +198,38 @@ TEST(ShelfDetectorSynthetic, ALonePoleOffARacksEndIsNoRowOfIt) {
   EXPECT_EQ(d.racks[0].bays, 6);
 }
 
+// Bays of 2.4 m whose goods edges stand at 1/3 and 2/3 of every other bay's pair: a lattice at
+// 1.6 m (2/3 of the bay) holds every other frame and all the edges, 26 poles against the 2.4 m
+// lattice's 24 (four frames of the back row hidden), and scored higher. The 2.4 m lattice holds
+// 24/26 of its poles, which no lattice at 3/2 of a true one can: the bays are 2.4 m.
+TEST(ShelfDetectorSynthetic, BaysAreNotTakenAtTwoThirdsOfTheirLength) {
+  PointCloud cloud = warehouse_floor(32, 8);
+  const double spacing = 2.4, w = 0.1, back_y = 1.1;
+  const auto pole = [&](double x, double y) { add_box_surface(cloud, {x - w / 2, y - w / 2, 0.0}, {x + w / 2, y + w / 2, 5.0}, 0.05); };
+  for (int k = 0; k <= 12; ++k) {
+    pole(k * spacing, 0.0);
+    if (k % 2 == 0 || k <= 4) pole(k * spacing, back_y);  // odd frames 5..11 of the back row hidden
+  }
+  for (int j = 0; j < 6; ++j) {
+    pole(1.6 + 4.8 * j, 0.0);  // goods edges, front row only
+    pole(3.2 + 4.8 * j, 0.0);
+  }
+  for (int k = 0; k < 12; ++k) {
+    for (double y : {0.0, back_y}) {
+      for (double z : {1.5, 3.0}) {
+        add_box_surface(cloud, {k * spacing + w / 2, y - 0.05, z - 0.1}, {(k + 1) * spacing - w / 2, y + 0.05, z}, 0.1);
+      }
+    }
+  }
+  ShelfOptions options;
+  options.poles.shape.line_threshold = 0.75;
+  options.min_pole_height_m = 1.0;
+  const ShelfDetection d = detect_shelves(cloud, options);
+  ASSERT_EQ(d.racks.size(), 1u);
+  EXPECT_NEAR(d.racks[0].pole_spacing_m, spacing, 0.01);
+  EXPECT_EQ(d.racks[0].bays, 12);
+}
+
 TEST(ShelfDetectorSynthetic, AFloorWithoutPolesGivesNoSlotsAndSaysWhy) {
   const ShelfDetection d = detect_shelves(warehouse_floor(10, 10), ShelfOptions{});
   EXPECT_TRUE(d.slots.empty());
