@@ -32,22 +32,36 @@ Eigen::Vector2d across(double yaw) { return {-std::sin(yaw), std::cos(yaw)}; }
 struct Row {
   double v_m = 0.0;
   std::vector<double> u_m;  // sorted
+  std::vector<Eigen::Vector2d> poles_m;  // the same poles, in the same order
 };
 
 // Poles grouped by their offset across the rack: a gap of more than row_gap_m starts a new row.
 std::vector<Row> rows_of(const std::vector<Eigen::Vector2d>& poles, const Eigen::Vector2d& origin, double yaw, double row_gap_m) {
-  std::vector<std::pair<double, double>> vu;
-  for (const auto& p : poles) vu.push_back({(p - origin).dot(across(yaw)), (p - origin).dot(along(yaw))});
-  std::sort(vu.begin(), vu.end());
+  struct Placed {
+    double v, u;
+    Eigen::Vector2d p;
+  };
+  std::vector<Placed> placed;
+  for (const auto& p : poles) placed.push_back({(p - origin).dot(across(yaw)), (p - origin).dot(along(yaw)), p});
+  std::sort(placed.begin(), placed.end(), [](const Placed& a, const Placed& b) { return a.v != b.v ? a.v < b.v : a.u < b.u; });
   std::vector<Row> rows;
-  for (std::size_t k = 0; k < vu.size(); ++k) {
-    if (k == 0 || vu[k].first - vu[k - 1].first > row_gap_m) rows.push_back({});
-    rows.back().u_m.push_back(vu[k].second);
-    rows.back().v_m += vu[k].first;
+  for (std::size_t k = 0; k < placed.size(); ++k) {
+    if (k == 0 || placed[k].v - placed[k - 1].v > row_gap_m) rows.push_back({});
+    rows.back().u_m.push_back(placed[k].u);
+    rows.back().poles_m.push_back(placed[k].p);
+    rows.back().v_m += placed[k].v;
   }
   for (auto& row : rows) {
     row.v_m /= static_cast<double>(row.u_m.size());
-    std::sort(row.u_m.begin(), row.u_m.end());
+    std::vector<std::size_t> order(row.u_m.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return row.u_m[a] < row.u_m[b]; });
+    Row sorted{row.v_m, {}, {}};
+    for (std::size_t i : order) {
+      sorted.u_m.push_back(row.u_m[i]);
+      sorted.poles_m.push_back(row.poles_m[i]);
+    }
+    row = std::move(sorted);
   }
   return rows;
 }
@@ -66,25 +80,19 @@ double max_rack_depth(const ShelfOptions& o) { return 2 * o.pallet_depth_m + 0.8
 // Such poles go to `dropped`, outermost first, while more than one row is left, and only when
 // the rest is still a rack (min_rack_poles): a short piece of a rack may show one pole per row.
 void drop_lone_outer_rows(Segment& s, double row_gap_m, int min_rack_poles, std::vector<Eigen::Vector2d>& dropped) {
-  std::vector<std::pair<double, Eigen::Vector2d>> by_v;
-  for (const auto& p : s.poles_m) by_v.push_back({(p - s.origin_m).dot(across(s.yaw_rad)), p});
-  std::sort(by_v.begin(), by_v.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<std::pair<std::size_t, std::size_t>> rows;  // [begin, end) in by_v
-  for (std::size_t k = 0; k < by_v.size(); ++k) {
-    if (k == 0 || by_v[k].first - by_v[k - 1].first > row_gap_m) rows.push_back({k, k});
-    rows.back().second = k + 1;
-  }
+  const std::vector<Row> rows = rows_of(s.poles_m, s.origin_m, s.yaw_rad, row_gap_m);
   std::size_t front = 0, back = rows.size();
-  const auto lone = [&](std::size_t r) { return rows[r].second - rows[r].first < 2; };
+  const auto lone = [&](std::size_t r) { return rows[r].poles_m.size() < 2; };
   while (back - front > 1 && lone(front)) ++front;
   while (back - front > 1 && lone(back - 1)) --back;
   if (front == 0 && back == rows.size()) return;
-  if (static_cast<int>(rows[back - 1].second - rows[front].first) < min_rack_poles) return;
+  std::size_t kept = 0;
+  for (std::size_t r = front; r < back; ++r) kept += rows[r].poles_m.size();
+  if (static_cast<int>(kept) < min_rack_poles) return;
   s.poles_m.clear();
   for (std::size_t r = 0; r < rows.size(); ++r) {
-    for (std::size_t k = rows[r].first; k < rows[r].second; ++k) {
-      (r >= front && r < back ? s.poles_m : dropped).push_back(by_v[k].second);
-    }
+    std::vector<Eigen::Vector2d>& to = r >= front && r < back ? s.poles_m : dropped;
+    to.insert(to.end(), rows[r].poles_m.begin(), rows[r].poles_m.end());
   }
 }
 
